@@ -1,9 +1,9 @@
 """The transcendental floor of a Leishman-Beddoes step: a compiled loop doing only the step's libm calls.
 
 Per step ``dynstall.models.beddoes_leishman.lb_step`` (with ``f_mode="table"``, the default from a polar) calls
-``exp`` 22 times (11 deficiency recursions, Eq. 0.1, two each), ``pow`` twice, ``sin``/``cos`` four times, ``tan``
-once and ``sqrt`` four times (the compressibility factors); the harmonic input generator of the batch kernel adds
-three ``sin``/``cos``.  This loop makes the same calls on changing arguments (so that nothing is hoisted) and
+``exp`` 11 times (11 deficiency recursions, Eq. 0.1, one ``exp`` each), ``pow`` twice, ``sin``/``cos`` four
+times, ``tan`` once and ``sqrt`` four times (the compressibility factors); the harmonic input generator of the
+batch kernel adds three ``sin``/``cos``.  This loop makes the same calls on changing arguments (so that nothing is hoisted) and
 nothing else: its time per step is a lower bound for a kernel that keeps the model's equations as written.
 
     python benchmarks/floor.py          # prints one JSON object
@@ -23,7 +23,7 @@ def floor_loop(n):
     x = 0.1
     for i in range(n):
         r = 1e-3 * (1 + (i & 7))
-        for _ in range(22):
+        for _ in range(11):
             acc += math.exp(-r * x)
             x += 1e-9
         acc += (0.5 + 1e-9 * i) ** (1.5 + x) + (0.3 + 1e-9 * i) ** 2.1

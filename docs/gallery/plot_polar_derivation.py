@@ -18,7 +18,8 @@ sel = (a > -25) & (a < 25)
 fit = polar.fit_f_exponential(+1)
 x = np.radians(a[sel]) - polar.alpha0
 a1 = fit.alpha1 - polar.alpha0
-f_fit = np.where(np.abs(x) <= a1, 1 - 0.3 * np.exp((np.abs(x) - a1) / fit.s1), 0.04 + 0.66 * np.exp((a1 - np.abs(x)) / fit.s2))
+ax_ = np.abs(x)
+f_fit = np.where(ax_ <= a1, 1 - 0.3 * np.exp((ax_ - a1) / fit.s1), 0.04 + 0.66 * np.exp((a1 - ax_) / fit.s2))
 
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.6))
 ax1.plot(a[sel], polar.cn[sel], "k.-", ms=3, label="static $C_N$")

@@ -26,6 +26,20 @@ def jit(fn):
     return numba.njit(cache=True, nogil=True)(fn)
 
 
+def jit_inline(fn):
+    """As :func:`jit`, and inlined into its compiled callers (numba ``inline="always"``).
+
+    For a model's step function and the helpers that take its kernel tuple: a compiled call passes the tuple
+    (about twenty arrays and thirty scalars) by value and touches the reference count of every array it
+    extracts, which cost about half the time of a Leishman-Beddoes step (``benchmarks/README.md``).  Inlined,
+    the tuple's fields are plain values of the caller.  Called from Python the function works as usual.
+    """
+    if NO_JIT:
+        fn.py_func = fn
+        return fn
+    return numba.njit(cache=True, nogil=True, inline="always")(fn)
+
+
 @jit
 def deficiency(d_prev: float, dx: float, decay: float) -> float:
     """Recursive deficiency (mid-point rule) ``D_n = D_{n-1} e^{-r} + dx e^{-r/2}``, ``r = decay``.

@@ -32,6 +32,8 @@ if NO_JIT:  # pragma: no cover - debugging mode
     def njit_par(fn):
         return fn
 
+    njit_inline = njit_seq
+
     prange = range
 
     def borrow(arr):
@@ -50,6 +52,11 @@ else:
     def njit_seq(fn):
         """Compile ``fn`` (nopython, cached on disk, releasing the GIL)."""
         return numba.njit(cache=True, nogil=True)(fn)
+
+    def njit_inline(fn):
+        """As :func:`njit_seq`, inlined into compiled callers (numba ``inline="always"``; see
+        :func:`dynstall.numerics.jit_inline`): the per-sample input generators called once per step."""
+        return numba.njit(cache=True, nogil=True, inline="always")(fn)
 
     def njit_par(fn):
         """Compile ``fn`` with ``parallel=True`` (its ``prange`` loops run on numba's thread pool)."""

@@ -27,7 +27,7 @@ import numpy as np
 from ..errors import MotionError
 from ..models.base import SPEED_FLOOR, U_ALPHA, U_ALPHA_DOT, U_DT, U_MACH, U_Q, U_Q_DOT, U_SPEED
 from ..motion import DEG, HarmonicMotion, SinusoidalPitch, SinusoidalPlunge
-from ._jitting import njit_seq
+from ._jitting import njit_inline, njit_seq
 
 # ----------------------------------------------------------------------------- harmonic motion rows
 #: Columns of a harmonic motion description (one row per section).
@@ -73,7 +73,7 @@ MP_COLUMNS = (
 GEN_SIZE = 24
 
 
-@njit_seq
+@njit_inline
 def harmonic_sample(mp, n, out):
     """Sample ``n`` of a harmonic motion: ``out = (alpha, analytic alpha_dot, q, speed, mach, t)``.
 
@@ -115,7 +115,7 @@ def harmonic_sample(mp, n, out):
     out[5] = psi / w
 
 
-@njit_seq
+@njit_inline
 def _push(g, k, v):
     """Shift the window ``g[k:k+4]`` (samples n-2 .. n+1) by one and put ``v`` as the newest sample."""
     g[k] = g[k + 1]
@@ -140,7 +140,7 @@ def _advance(mp, g, m, n_samples, tmp):
     _push(g, G_T, tmp[5])
 
 
-@njit_seq
+@njit_inline
 def _gradient(g, k, n, n_samples, edge_order, dx, f2):
     """``numpy.gradient`` at sample ``n`` of the window ``g[k:k+4]`` (slots n-2 .. n+1; times in ``g[G_T:]``).
 

@@ -57,7 +57,7 @@ import numpy as np
 
 from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
 from ..errors import DynstallWarning, PolarError
-from ..numerics import clip, deficiency, interp2, jit, lerp, mach_weight, wrap_pi
+from ..numerics import clip, deficiency, interp2, jit, jit_inline, lerp, mach_weight, wrap_pi
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -282,7 +282,7 @@ DIAGNOSTICS = ("alpha_e", "cn_prime", "f_prime", "cn_v", "cm_v", "tau_v", "cn_po
 TC_FIXED, TC_LB89, TC_OPENFAST = 0, 1, 2
 
 
-@jit
+@jit_inline
 def f_static(kp, a, im, wm):
     """Static separation point at angle ``a`` [rad]: table look-up or LC89 Eq. (21) (spec Eq. 1.9).
 
@@ -304,14 +304,14 @@ def f_static(kp, a, im, wm):
     return 0.04 + 0.66 * math.exp((a2 - x) / lerp(kp.s4, im, wm))
 
 
-@jit
+@jit_inline
 def lag_rate(d_prev, x_now, dx, decay):
     """Deficiency of a rate input and the lagged difference ``x - D`` (spec Eqs. 1.5-1.6, App6 Eq. 11)."""
     d = deficiency(d_prev, dx, decay)
     return d, x_now - d
 
 
-@jit
+@jit_inline
 def _decay(dt_over, tconst):
     """``dt/T`` for a time constant ``tconst`` (returns a large value when ``tconst`` is 0)."""
     if tconst <= 1e-300:
@@ -319,7 +319,7 @@ def _decay(dt_over, tconst):
     return dt_over / tconst
 
 
-@jit
+@jit_inline
 def lb_step(kp, x, u, y):
     """Advance the Leishman–Beddoes state ``x`` by one step to the input row ``u``; outputs into ``y``.
 
@@ -487,7 +487,7 @@ def lb_step(kp, x, u, y):
     x[S_LESF] = 1.0 if lesf else 0.0
 
 
-@jit
+@jit_inline
 def tc_factors(kp, x, lesf, increasing, first, alpha0):
     """Multipliers on T_f and T_v for the current flow state (spec/MODELS.md §1.7).
 
@@ -506,7 +506,7 @@ def tc_factors(kp, x, lesf, increasing, first, alpha0):
     return tc_rules(kp, x[S_TAU], lesf, increasing, tesf, x[S_FPP], q_toward)
 
 
-@jit
+@jit_inline
 def tc_rules(kp, tau, lesf, increasing, tesf, fpp, q_toward):
     """The rules of :func:`tc_factors` on scalars (shared with the state-space Leishman-Crouse model).
 
