@@ -1,10 +1,11 @@
 """The transcendental floor of a Leishman-Beddoes step: a compiled loop doing only the step's libm calls.
 
 Per step ``dynstall.models.beddoes_leishman.lb_step`` (with ``f_mode="table"``, the default from a polar) calls
-``exp`` 11 times (11 deficiency recursions, Eq. 0.1, one ``exp`` each), ``pow`` twice, ``sin``/``cos`` four
-times, ``tan`` once and ``sqrt`` four times (the compressibility factors); the harmonic input generator of the
-batch kernel adds three ``sin``/``cos``.  This loop makes the same calls on changing arguments (so that nothing is hoisted) and
-nothing else: its time per step is a lower bound for a kernel that keeps the model's equations as written.
+``exp`` 11 times (11 deficiency recursions, Eq. 0.1, one ``exp`` each), ``pow`` twice, ``sin``/``cos`` four times,
+``tan`` once and ``sqrt`` four times (the compressibility factors); the harmonic input generator of the batch
+kernel adds three ``sin``/``cos``. This loop makes the same calls on changing arguments (so that nothing is
+hoisted) and nothing else: its time per step is a lower bound for a kernel that keeps the model's equations as
+written.
 
     python benchmarks/floor.py          # prints one JSON object
 """
