@@ -349,7 +349,7 @@ class RotorResult:
         ax.set_xticks(np.arange(0, 360, 90) * DEG)
         ax.set_xticklabels(["0", "90", "180", "270"])
         label = name + (" (mean removed)" if mean_removed else "")
-        ax.figure.colorbar(mesh, ax=ax, shrink=0.8, label=label)
+        ax.figure.colorbar(mesh, ax=ax, shrink=0.8, pad=0.12, label=label)  # pad: keeps the 90 deg label clear
         ax.set_title(title or f"{self.metadata.get('model', '')}: {label}", fontsize=9)
         if path is not None:
             ax.figure.savefig(path, dpi=120, bbox_inches="tight")
