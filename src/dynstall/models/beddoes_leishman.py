@@ -446,7 +446,7 @@ def lb_step(kp, x, u, y):
     else:
         cn_ref = cnc
     if kp.cm_mode == 0:
-        fm = fpp * fpp if kp.m == 2.0 else fpp**kp.m  # f''^m; m = 2 (the default) without a pow call, same value
+        fm = fpp * fpp if kp.m == 2.0 else fpp**kp.m  # f"^m; m = 2 (the default) without a pow call (equal to rounding)
         xcp = lerp(kp.k0, im, wm) + lerp(kp.k1, im, wm) * (1.0 - fpp) + lerp(kp.k2, im, wm) * math.sin(math.pi * fm)
     else:
         xcp = interp2(fpp, kp.xcp_f, kp.xcp_value, im, wm)
