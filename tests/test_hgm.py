@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from dynstall import SinusoidalPitch, Steady, simulate
+from dynstall.errors import SimulationError
 from dynstall.motion import Kinematics
 from dynstall.polar import Polar
 from dynstall.simulate import build_model, inputs_from_kinematics
@@ -282,3 +283,17 @@ def test_polar_family_support(naca0012_polar, name):
         res = simulate(name, fam, Steady(alpha_deg=6.0, mach=mach, chord_m=0.5, duration_s=0.05, steps=200))
         loads.append(res.cl[-1])
     assert loads[0] > loads[1] > loads[2]
+
+
+def test_hgm_vortex_step_limit_includes_the_vortex_decay(naca0012_polar):
+    """T_V0 is one of the lags hgm-vortex integrates explicitly: a short T_V0 lowers the accepted step to T_V0/2."""
+    default = build_model("hgm-vortex", naca0012_polar).max_step()
+    short = build_model("hgm-vortex", naca0012_polar, parameters={"t_v0": 0.4}).max_step()
+    assert default == pytest.approx(0.85, abs=0.01)  # set by the other lags (docs/theory/hgm.md)
+    assert short == pytest.approx(0.2)
+    # 0.6 semichords per step: accepted with the default T_V0, refused with T_V0 = 0.4 (limit 0.2)
+    m = SinusoidalPitch(mean_deg=10, amplitude_deg=5, reduced_frequency=0.05, mach=0.3, chord_m=1.0, cycles=1,
+                        steps_per_cycle=round(2 * math.pi / (0.05 * 0.6)))  # fmt: skip
+    assert np.all(np.isfinite(simulate("hgm-vortex", naca0012_polar, m).cl))
+    with pytest.raises(SimulationError, match=r"time step too large .* the limit is 0.2 semichords"):
+        simulate("hgm-vortex", naca0012_polar, m, parameters={"t_v0": 0.4})

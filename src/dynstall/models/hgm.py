@@ -830,6 +830,8 @@ class _ContinuousUA(Model):
         lags = [self._tau_f(), getattr(p, "tau_p", math.inf)]
         if getattr(p, "shed_effect", False) and self.variant != VARIANT_OYE:
             lags += [1.0 / p.b1, 1.0 / p.b2]
+        if self.variant == VARIANT_HGMV:
+            lags.append(p.t_v0)  # vortex-lift decay x5' = ... - x5/(T_V0 T_u): resolved like the other lags
         return 0.5 * min(lags)
 
     def step_limit_reason(self) -> str:
