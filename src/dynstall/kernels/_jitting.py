@@ -23,6 +23,7 @@ With ``DYNSTALL_NO_JIT=1`` (see :mod:`dynstall.numerics`) every decorator here i
 from __future__ import annotations
 
 from ..numerics import NO_JIT
+from ..numerics import jit_inline as njit_inline  # noqa: F401 - the per-sample input generators, inlined
 
 if NO_JIT:  # pragma: no cover - debugging mode
 
@@ -31,8 +32,6 @@ if NO_JIT:  # pragma: no cover - debugging mode
 
     def njit_par(fn):
         return fn
-
-    njit_inline = njit_seq
 
     prange = range
 
@@ -52,11 +51,6 @@ else:
     def njit_seq(fn):
         """Compile ``fn`` (nopython, cached on disk, releasing the GIL)."""
         return numba.njit(cache=True, nogil=True)(fn)
-
-    def njit_inline(fn):
-        """As :func:`njit_seq`, inlined into compiled callers (numba ``inline="always"``; see
-        :func:`dynstall.numerics.jit_inline`): the per-sample input generators called once per step."""
-        return numba.njit(cache=True, nogil=True, inline="always")(fn)
 
     def njit_par(fn):
         """Compile ``fn`` with ``parallel=True`` (its ``prange`` loops run on numba's thread pool)."""
