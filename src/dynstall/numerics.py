@@ -82,7 +82,13 @@ def interp_wrap(x: float, xs: np.ndarray, ys: np.ndarray) -> float:
 
 @jit
 def wrap_pi(x: float) -> float:
-    """An angle difference wrapped to [-pi, pi) (for increments across +-180 deg)."""
+    """An angle difference wrapped to [-pi, pi) (for increments across +-180 deg).
+
+    An ``x`` already in [-pi, pi) (every step but a crossing) is returned as it is: exact, and without the
+    floating-point modulo, which numba compiles to a library call (about 3 % of a Leishman-Beddoes step).
+    """
+    if -math.pi <= x < math.pi:
+        return x
     return (x + math.pi) % (2.0 * math.pi) - math.pi
 
 

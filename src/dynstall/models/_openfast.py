@@ -38,8 +38,17 @@ EPS_DOUBLE = 2.220446049250313e-16
 
 @jit
 def mpi2pi(a):
-    """``a`` wrapped to (-pi, pi] (``MPi2Pi``)."""
-    a = a % TWO_PI
+    """``a`` wrapped to (-pi, pi] (``MPi2Pi``).
+
+    For ``0 < |a| < 2 pi`` the modulo is done without the floating-point ``%`` (a library call in numba, 7 % of an
+    HGM step): the remainder there is ``a`` or ``a + 2 pi``, the same value ``%`` gives, bit for bit.
+    """
+    if 0.0 < a < TWO_PI:
+        pass
+    elif -TWO_PI < a < 0.0:
+        a = a + TWO_PI
+    else:
+        a = a % TWO_PI
     if a > math.pi:
         a -= TWO_PI
     return a

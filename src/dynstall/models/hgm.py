@@ -52,7 +52,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import jit, lerp, mach_weight
+from ..numerics import jit, jit_inline, lerp, mach_weight
 from ._openfast import (
     KINEMATICS,
     MAX_TU_OMEGA,
@@ -149,7 +149,7 @@ DIAGNOSTICS = ("alpha_e", "alpha_34", "x1", "x2", "x3", "x4", "x5", "f_st_e", "w
 (Y_ALPHA_E, Y_ALPHA34, Y_X1, Y_X2, Y_X3, Y_X4, Y_X5, Y_FSTE, Y_WEIGHT) = range(6, 15)
 
 
-@jit
+@jit_inline
 def _look(kp, a, im, wm):
     """Static and UA table values at ``a`` (``AFI_ComputeAirfoilCoefs``: alpha wrapped, linear, f_st in [0,1])."""
     lo, t = bracket(mpi2pi(a), kp.alpha_grid)
@@ -164,21 +164,21 @@ def _look(kp, a, im, wm):
     )
 
 
-@jit
+@jit_inline
 def _fst(kp, a, im, wm):
     """``f_st(a)`` alone (clipped to [0, 1])."""
     lo, t = bracket(mpi2pi(a), kp.alpha_grid)
     return min(max(at(kp.fst, im, wm, lo, t), 0.0), 1.0)
 
 
-@jit
+@jit_inline
 def _cfa(kp, a, im, wm):
     """The fully attached coefficient at ``a`` alone."""
     lo, t = bracket(mpi2pi(a), kp.alpha_grid)
     return at(kp.cfa, im, wm, lo, t)
 
 
-@jit
+@jit_inline
 def _tu(kp, speed):
     """``T_u = c/(2U)``; OpenFAST clips it to [0.001, 50] s (``Get_Tu``)."""
     if kp.of_limits == 1:
@@ -186,7 +186,7 @@ def _tu(kp, speed):
     return kp.chord / (2.0 * max(speed, SPEED_FLOOR))
 
 
-@jit
+@jit_inline
 def _tu_omega(kp, tu, omega):
     """``T_u omega``, limited to +-1.5 in OpenFAST (``MaxTuOmega``)."""
     v = tu * omega
@@ -195,7 +195,7 @@ def _tu_omega(kp, tu, omega):
     return v
 
 
-@jit
+@jit_inline
 def _angles(kp, fixed, x):
     """``(alpha_34, alpha_E)`` (``Get_HGM_constants``; Eq. 12)."""
     a34 = alpha34(kp.kin, kp.d34, kp.chord, fixed)
@@ -205,7 +205,7 @@ def _angles(kp, fixed, x):
     return a34, a34 * (1.0 - kp.a1 - kp.a2) + x[S_X] + x[S_X + 1]  # Eq. 12
 
 
-@jit
+@jit_inline
 def _alpha_f(kp, x, a34, alpha_e, im, wm):
     """Angle whose fully attached coefficient equals the lagged ``x3`` (``Get_alphaF``; Eq. 15)."""
     if kp.variant == VARIANT_OYE:
@@ -250,7 +250,7 @@ def _interp_extrap2(x, x0, x1, y0, y1):
     return (y1 - y0) * (x - x0) / (x1 - x0) + y0
 
 
-@jit
+@jit_inline
 def cont_rhs(kp, x, fixed, vortex_on, dx):
     """State derivative at states ``x[0:5]`` and (fixed) inputs ``fixed`` (``UA_CalcContStateDeriv``).
 
@@ -418,7 +418,7 @@ def cont_outputs(kp, x, fixed, t, y):
     y[Y_WEIGHT] = w
 
 
-@jit
+@jit_inline
 def _deriv_at(kp, x, xs_off, raw0, raw1, w, dx_off):
     """Derivative at the states ``x[xs_off: xs_off + 5]`` and the inputs at fraction ``w`` of the step."""
     interp_inputs(raw0, raw1, w, x[W_RAW : W_RAW + 6])
@@ -428,24 +428,24 @@ def _deriv_at(kp, x, xs_off, raw0, raw1, w, dx_off):
 
 @jit
 def _rk4(kp, x, raw0, raw1, dt):
-    """``UA_RK4``: classical RK4, inputs interpolated to t, t + dt/2, t + dt."""
+    """``UA_RK4``: classical RK4, inputs interpolated to t, t + dt/2, t + dt.
+
+    The four stages run as one loop, so that the right-hand side (inlined) is compiled once; every operation
+    is the one of the written-out stages (``x + 0.5 k1``, ``x + 0.5 k2``, ``x + k3``).
+    """
     for k in range(NX):
         x[W_XT + k] = x[S_X + k]
-    _deriv_at(kp, x, W_XT, raw0, raw1, 0.0, W_K1)
+    for stage in range(4):
+        w = 0.0 if stage == 0 else (1.0 if stage == 3 else 0.5)  # input time fraction of the stage
+        ko = W_K1 + 5 * stage  # W_K1 .. W_K4 are consecutive blocks of NX = 5
+        _deriv_at(kp, x, W_XT, raw0, raw1, w, ko)
+        for k in range(NX):
+            x[ko + k] *= dt
+            if stage < 2:
+                x[W_XT + k] = x[S_X + k] + 0.5 * x[ko + k]
+            elif stage == 2:
+                x[W_XT + k] = x[S_X + k] + x[ko + k]
     for k in range(NX):
-        x[W_K1 + k] *= dt
-        x[W_XT + k] = x[S_X + k] + 0.5 * x[W_K1 + k]
-    _deriv_at(kp, x, W_XT, raw0, raw1, 0.5, W_K2)
-    for k in range(NX):
-        x[W_K2 + k] *= dt
-        x[W_XT + k] = x[S_X + k] + 0.5 * x[W_K2 + k]
-    _deriv_at(kp, x, W_XT, raw0, raw1, 0.5, W_K3)
-    for k in range(NX):
-        x[W_K3 + k] *= dt
-        x[W_XT + k] = x[S_X + k] + x[W_K3 + k]
-    _deriv_at(kp, x, W_XT, raw0, raw1, 1.0, W_K4)
-    for k in range(NX):
-        x[W_K4 + k] *= dt
         x[S_X + k] = x[S_X + k] + (x[W_K1 + k] + 2.0 * x[W_K2 + k] + 2.0 * x[W_K3 + k] + x[W_K4 + k]) / 6.0
 
 
