@@ -7,6 +7,7 @@ family) and parameters; see :mod:`dynstall.kernels.packing` for how their kernel
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 
@@ -416,10 +417,21 @@ class Sections:
         y_rows=None,
         out=None,
     ):
-        """Call the generated kernel (argument types fixed here so that one compiled version serves all calls)."""
-        if parallel is None:
-            parallel = self.n > 1
-        fn = self.module.kernel_par if parallel else self.module.kernel_seq
+        """Call the generated kernel (argument types fixed here so that one compiled version serves all calls).
+
+        Runs over a motion or input arrays (modes 0 and 1) always go through the ``prange`` kernel, on one thread
+        when ``parallel`` is False or there is one section: numba compiles a ``prange`` body differently from a
+        plain loop, and the same model step runs faster there even on one thread (Leishman-Beddoes 0.58 -> 0.50
+        us/step, HGM 2.4 -> 0.9 on the development machine; ``benchmarks/README.md``).  The stepper (mode 2, one
+        step per call) uses the serial kernel unless ``parallel``: starting the threads costs more than a step.
+        """
+        threads = None  # numba's setting
+        if mode == MODE_STEP:
+            fn = self.module.kernel_par if (self.n > 1 if parallel is None else parallel) else self.module.kernel_seq
+        else:
+            fn = self.module.kernel_par
+            if parallel is False or self.n == 1:
+                threads = 1
         dummy2 = _DUMMY2
         if self._work is None:
             ny = len(self.output_columns)
@@ -430,30 +442,47 @@ class Sections:
                 np.zeros(self.n),
             )
         du, dy, dscratch, ddt = self._work
-        fn(
-            *self.packed.arrays(),
-            int(mode),
-            _DUMMY_MP if mp is None else mp,
-            dummy2 if alpha is None else alpha,
-            dummy2 if adot is None else adot,
-            dummy2 if q is None else q,
-            dummy2 if qdot is None else qdot,
-            dummy2 if speed is None else speed,
-            dummy2 if mach is None else mach,
-            int(have),
-            ddt if dt is None else dt,
-            float(sound),
-            int(n_samples),
-            _DUMMY_COLS if cols is None else cols,
-            int(start),
-            int(every),
-            bool(restart),
-            x,
-            du if u_rows is None else u_rows,
-            dy if y_rows is None else y_rows,
-            _DUMMY_OUT if out is None else out,
-            dscratch if mode == MODE_STEP else np.zeros((self.n, dscratch.shape[1])),
-        )
+        with _numba_threads(threads):
+            fn(
+                *self.packed.arrays(),
+                int(mode),
+                _DUMMY_MP if mp is None else mp,
+                dummy2 if alpha is None else alpha,
+                dummy2 if adot is None else adot,
+                dummy2 if q is None else q,
+                dummy2 if qdot is None else qdot,
+                dummy2 if speed is None else speed,
+                dummy2 if mach is None else mach,
+                int(have),
+                ddt if dt is None else dt,
+                float(sound),
+                int(n_samples),
+                _DUMMY_COLS if cols is None else cols,
+                int(start),
+                int(every),
+                bool(restart),
+                x,
+                du if u_rows is None else u_rows,
+                dy if y_rows is None else y_rows,
+                _DUMMY_OUT if out is None else out,
+                dscratch if mode == MODE_STEP else np.zeros((self.n, dscratch.shape[1])),
+            )
+
+
+@contextlib.contextmanager
+def _numba_threads(n):
+    """numba's thread count set to ``n`` for the block (unchanged when ``n`` is None)."""
+    if n is None:
+        yield
+        return
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(n, before))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 #: Kernel modes (see the generated kernel's docstring).

@@ -338,7 +338,7 @@ def steady_states(kp, fixed, xs):
     xs[4] = 0.0
 
 
-@jit
+@jit_inline
 def cont_outputs(kp, x, fixed, t, y):
     """Loads at state ``x`` and inputs ``fixed`` at time ``t`` (``UA_CalcOutput``)."""
     alpha = fixed[0]
@@ -426,7 +426,7 @@ def _deriv_at(kp, x, xs_off, raw0, raw1, w, dx_off):
     cont_rhs(kp, x[xs_off : xs_off + NX], x[W_FIX : W_FIX + 6], x[S_VON] > 0.5, x[dx_off : dx_off + NX])
 
 
-@jit
+@jit_inline
 def _rk4(kp, x, raw0, raw1, dt):
     """``UA_RK4``: classical RK4, inputs interpolated to t, t + dt/2, t + dt.
 
@@ -547,7 +547,7 @@ def _vortex_logic(kp, x, fixed_t, t):
                 x[S_BELOW] = 1.0 if x3 > cn2 else 0.0
 
 
-@jit
+@jit_inline
 def ua_cont_step(kp, x, u, y):
     """Advance the states from the previous input row to ``u`` (``UA_UpdateStates``), then the outputs."""
     dt = u[U_DT]
