@@ -192,6 +192,32 @@ def test_every_model_batch_equals_simulate(polar, cls):
     assert max_diff({k: res.columns[k][0] for k in COEFFS}, ref) < TOL
 
 
+def test_models_sharing_a_step_share_one_kernel_module_and_keep_their_own_results(polar):
+    """hgm, hgm-vortex and oye run one step function: one generated module, each model still its own numbers.
+
+    Also the one-thread path: parallel=False runs the prange kernel on one thread and gives the same numbers as
+    the threaded run, and numba's thread count is restored afterwards.
+    """
+    import numba
+
+    mods = {name: Sections(name, polar, n=2, chord=0.3).module for name in ("hgm", "hgm-vortex", "oye")}
+    assert mods["hgm"] is mods["oye"] is mods["hgm-vortex"]
+    assert Sections(LB, polar, n=2, chord=0.3).module is not mods["hgm"]
+    m = deep_stall(cycles=1, steps_per_cycle=720)
+    threads = numba.get_num_threads()
+    results = {}
+    for name in ("hgm", "oye"):
+        ref = simulate(name, polar, m)
+        one = run_batch(name, polar, [m, m], parallel=False)
+        assert numba.get_num_threads() == threads
+        both = run_batch(name, polar, [m, m], parallel=True)
+        for res in (one, both):
+            assert max_diff({k: res.columns[k][1] for k in COEFFS}, ref) < TOL, name
+        assert np.array_equal(one.cn, both.cn)
+        results[name] = one.cn[0]
+    assert np.max(np.abs(results["hgm"] - results["oye"])) > 0.05  # the variant flag reaches the shared kernel
+
+
 # ----------------------------------------------------------------------------- errors
 def test_errors_name_what_was_received(polar):
     s = Sections(LB, polar, n=2, chord=0.5)

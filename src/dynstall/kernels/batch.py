@@ -230,7 +230,8 @@ class Sections:
         last_cycle : bool
             Keep only the last cycle (``steps_per_cycle + 1`` samples, both ends), as ``Result.last_cycle``.
         parallel : bool, optional
-            Run sections on numba's threads (default: when there is more than one section).
+            Run sections on numba's threads (default: when there is more than one section); False: on one
+            thread (of the same compiled kernel, so the numbers are the same).
         """
         motions = _per_section(motions, self.n, "motions")
         samples = {m.cycles * m.steps_per_cycle + 1 for m in motions if hasattr(m, "steps_per_cycle")}
