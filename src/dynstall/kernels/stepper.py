@@ -45,8 +45,11 @@ from ..motion import SPEED_OF_SOUND
 from .batch import MODE_STEP
 from .inputs import HAVE_ADOT, HAVE_MACH, HAVE_Q, HAVE_QDOT, HAVE_SPEED, HIST_SIZE, stepper_rows
 
-#: Sections from which the stepper uses numba's threads by default (below, thread start-up costs more).
-PARALLEL_THRESHOLD = 256
+#: Sections from which the stepper uses numba's threads by default (below, thread start-up costs more).  Measured
+#: per step call on the 2-core development machine (13 Dec 2026): serial against threaded kernel, LB 87 / 90 us at
+#: 10 sections, 105 / 98 at 30, 246 / 173 at 200; HGM 114 / 101 at 10, 170 / 112 at 30 (about 80 us of each
+#: call is the stepper's own input handling in Python).
+PARALLEL_THRESHOLD = 16
 
 
 class _Outputs(dict):
