@@ -422,7 +422,7 @@ class Sections:
 
         Runs over a motion or input arrays (modes 0 and 1) always go through the ``prange`` kernel, on one thread
         when ``parallel`` is False or there is one section: numba compiles a ``prange`` body differently from a
-        plain loop, and the same model step runs faster there even on one thread (Leishman-Beddoes 0.58 -> 0.50
+        plain loop, and the same model step runs faster there even on one thread (Leishman-Beddoes 0.58 -> 0.49
         us/step, HGM 2.4 -> 0.9 on the development machine; ``benchmarks/README.md``).  The stepper (mode 2, one
         step per call) uses the serial kernel unless ``parallel``: starting the threads costs more than a step.
         """

@@ -145,6 +145,7 @@ N_STATE = 43
 W_XIN, W_K1, W_K2, W_K3, W_K4, W_XT, W_XS = 43, 48, 53, 58, 63, 68, 73
 W_RAW, W_FIX, W_RAW1 = 78, 84, 90
 N_TOTAL = 96
+assert (W_K2, W_K3, W_K4) == (W_K1 + NX, W_K1 + 2 * NX, W_K1 + 3 * NX)  # _rk4 indexes the stages so
 DIAGNOSTICS = ("alpha_e", "alpha_34", "x1", "x2", "x3", "x4", "x5", "f_st_e", "weight")
 (Y_ALPHA_E, Y_ALPHA34, Y_X1, Y_X2, Y_X3, Y_X4, Y_X5, Y_FSTE, Y_WEIGHT) = range(6, 15)
 
@@ -437,7 +438,7 @@ def _rk4(kp, x, raw0, raw1, dt):
         x[W_XT + k] = x[S_X + k]
     for stage in range(4):
         w = 0.0 if stage == 0 else (1.0 if stage == 3 else 0.5)  # input time fraction of the stage
-        ko = W_K1 + 5 * stage  # W_K1 .. W_K4 are consecutive blocks of NX = 5
+        ko = W_K1 + NX * stage  # W_K1 .. W_K4 are consecutive blocks of NX (checked below the layout)
         _deriv_at(kp, x, W_XT, raw0, raw1, w, ko)
         for k in range(NX):
             x[ko + k] *= dt
