@@ -35,6 +35,12 @@ if NO_JIT:  # pragma: no cover - debugging mode
 
     prange = range
 
+    def njit_simd(fn):
+        return fn
+
+    njit_simd_par = njit_simd
+    njit_simd_exact = njit_simd
+
     def borrow(arr):
         return arr
 
@@ -55,6 +61,26 @@ else:
     def njit_par(fn):
         """Compile ``fn`` with ``parallel=True`` (its ``prange`` loops run on numba's thread pool)."""
         return numba.njit(cache=True, nogil=True, parallel=True)(fn)
+
+    #: flags of the vectorised kernels (kernels/lb_simd.py): numpy's error model (a division carries no zero test,
+    #: whose branch would keep the loop from being vectorised) and fused multiply-adds
+    _SIMD_FLAGS = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+
+    def njit_simd(fn):
+        """Compile ``fn`` for SIMD loops (see ``_SIMD_FLAGS``)."""
+        return numba.njit(**_SIMD_FLAGS)(fn)
+
+    def njit_simd_exact(fn):
+        """As :func:`njit_simd` without fused multiply-adds (every operation rounds as written).
+
+        ``fastmath=False`` is given explicitly: numba compiles a callee with its caller's ``fastmath`` unless the
+        callee sets its own.
+        """
+        return numba.njit(cache=True, nogil=True, error_model="numpy", fastmath=False)(fn)
+
+    def njit_simd_par(fn):
+        """As :func:`njit_simd`, with ``parallel=True``."""
+        return numba.njit(parallel=True, **_SIMD_FLAGS)(fn)
 
     def _borrow_codegen(arr, res):
         def codegen(context, builder, signature, args):

@@ -1,0 +1,736 @@
+"""Leishman–Beddoes over many sections at once, vectorised across sections (structure of arrays).
+
+The generated batch kernels (:mod:`dynstall.kernels.codegen`) run the model's own readable step
+(:func:`dynstall.models.beddoes_leishman.lb_step`) one section at a time: every ``exp``, ``sin`` and branch acts on
+one value.  This module is the same model written for SIMD lanes: a block of sections advances one time step
+together, with the state of each section in one column of a ``[state, lane]`` array, so that the loop over
+lanes has no calls and no branches and LLVM vectorises it (4 sections per AVX2 instruction).  To get there:
+
+* ``exp``, ``log``, ``sin``/``cos`` are the branch-free functions of :mod:`dynstall.kernels.vmath`;
+* every ``if`` of the step is computed both ways and selected (``a if c else b`` on values already computed);
+* the static ``f`` table is read without a binary search: a uniform bucket grid (half the smallest knot spacing)
+  gives the knot interval directly, then one comparison either way corrects for rounding (the same interval,
+  hence the same interpolated value, as :func:`dynstall.numerics.interp`);
+* the harmonic motion is generated per lane (:func:`dynstall.kernels.inputs.harmonic_sample`'s formulas), with
+  the finite differences of ``numpy.gradient`` whose time-grid coefficients are shared by all lanes.
+
+**This is a second implementation of the model**, line for line the equations of ``lb_step`` (spec/MODELS.md §1;
+Leishman & Beddoes 1989; Leishman & Crouse 1989; seed 003 Appendix 6; the equation numbers are given at each
+block below, as in ``lb_step``).  It is kept equal to the readable step by tests (``tests/test_lb_simd.py``):
+1e-10 on stall cycles of every option.  It differs from it only by rounding: its ``exp``/``sin``/``log`` are
+within an ulp or two of the C library's and its multiply-adds are fused; a one-ulp change of every input moves
+the outputs by at most 1.5e-14 (``benchmarks/rounding_sensitivity.py``).
+
+Scope: what :func:`eligible` accepts -- ``beddoes-leishman`` with one polar per section (no Mach family),
+``cm_mode = "fit"``, runs over :class:`~dynstall.motion.HarmonicMotion` or :class:`~dynstall.motion.SinusoidalPitch`
+(no plunge) sharing one time grid (frequency and steps per cycle); every other option of the model may differ per
+section.  :meth:`dynstall.kernels.Sections.run_motions` uses it for those runs (``engine="auto"``) and the
+generated kernel otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..models.base import SPEED_FLOOR, Y_CC, Y_CD, Y_CL, Y_CM, Y_CN, Y_F
+from ..models.beddoes_leishman import (
+    N_STATES,
+    S_A34,
+    S_ADOT,
+    S_CNP,
+    S_CNV,
+    S_CPV,
+    S_CV,
+    S_DA,
+    S_DF,
+    S_DM3,
+    S_DM4,
+    S_DMQ,
+    S_DP,
+    S_DQ,
+    S_FP,
+    S_FPP,
+    S_KQ3,
+    S_LESF,
+    S_Q,
+    S_QDOT,
+    S_TAU,
+    S_X1,
+    S_X2,
+    TC_FIXED,
+    TC_LB89,
+    Y_ALPHA_E,
+    Y_CMV,
+    Y_CN_PRIME,
+    Y_CNI,
+    Y_CNP,
+    Y_CNV,
+    Y_F_PRIME,
+    Y_TAU,
+)
+from ..motion import DEG
+from ..numerics import jit_inline
+from ._jitting import njit_simd, njit_simd_exact, njit_simd_par, prange
+from .inputs import (
+    MP_CHORD,
+    MP_DPSI,
+    MP_FD,
+    MP_H0,
+    MP_M0,
+    MP_M1,
+    MP_OMEGA,
+    MP_PHA,
+    MP_PHM,
+    MP_SOUND,
+    MP_TH0,
+    MP_TH1,
+    MP_U0,
+    MP_UNIFORM,
+    MP_XP,
+)
+from .vmath import vexp, vlog, vsincos, xmul
+
+#: Sections advanced together by one thread (the lanes of a block; a multiple of the SIMD width).
+BLOCK = 64
+
+# ----------------------------------------------------------------------------- per-section parameter rows
+#: Rows of the parameter array ``P [len(P_FIELDS), N]``: the kernel-tuple fields of ``LBKernel`` (one Mach
+#: entry), the option switches as numbers, and where the section's ``f`` table and bucket grid start.
+P_FIELDS = (
+    "chord", "cn_alpha", "alpha0", "cd0", "cm0", "alpha1", "s1", "s2", "alpha2", "s3", "s4", "k0", "k1", "k2",
+    "m", "cn1", "cn2", "eta", "df", "tp", "tf", "tv", "tvl", "st_sh", "x_cp_bar", "a1", "a2", "b1", "b2", "a3",
+    "a4", "b3", "b4", "a5", "b5", "k_factor", "feed_limit", "f_mode", "vortex", "tc_mode", "secondary",
+    "cc_drop", "moment_ref", "f_off", "f_n", "b_off", "b_x0", "b_inv", "b_n",
+)  # fmt: skip
+(
+    P_CHORD, P_CNA, P_A0, P_CD0, P_CM0, P_AL1, P_S1, P_S2, P_AL2, P_S3, P_S4, P_K0, P_K1, P_K2, P_M, P_CN1,
+    P_CN2, P_ETA, P_DF, P_TP, P_TF, P_TV, P_TVL, P_ST, P_XCP, P_A1, P_A2, P_B1, P_B2, P_A3, P_A4, P_B3, P_B4,
+    P_A5, P_B5, P_KF, P_FEED, P_FMODE, P_VORTEX, P_TC, P_SEC, P_CCDROP, P_MREF, P_FOFF, P_FN, P_BOFF, P_BX0,
+    P_BINV, P_BN,
+) = range(len(P_FIELDS))  # fmt: skip
+
+# ----------------------------------------------------------------------------- per-lane work rows
+# rows 0 .. N_STATES-1: the model state, same slots as lb_step's (S_X1 ...); then the generator window and the
+# outputs of the step
+_W0 = N_STATES
+# generator window: alpha at n-1, n; q at n-2, n-1, n; speed, Mach and analytic alpha_dot at n; q at sample 2;
+# then the input row of the step (alpha, alpha_dot, q, q_dot, speed, Mach)
+(GA_M1, GA_0, GQ_M2, GQ_M1, GQ_0, GS_0, GM_0, GD_0, GQ_2) = range(_W0, _W0 + 9)
+(GU_A, GU_AD, GU_Q, GU_QD, GU_S, GU_M) = range(_W0 + 9, _W0 + 15)
+# temporaries passed between the parts of a step
+(T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_FF, T_FV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE) = range(
+    _W0 + 15, _W0 + 27
+)
+W_Y = _W0 + 27  # outputs: the 14 columns of lb_step's row, then the input angle
+N_Y = 15
+N_WORK = W_Y + N_Y
+
+
+def eligible(sections, mp: np.ndarray) -> str:
+    """Why the vectorised kernel cannot run these sections on these motions ('' when it can)."""
+    from ..models.beddoes_leishman import BeddoesLeishman
+
+    if sections.model_cls is not BeddoesLeishman:
+        return f"the vectorised kernel implements beddoes-leishman, not {sections.model_cls.name}"
+    for m in sections.models:
+        kp = m.kp
+        if kp.mach_grid.shape[0] != 1:
+            return "a polar family (Mach-scheduled parameters) needs the generated kernel"
+        if kp.cm_mode != 0:
+            return "cm_mode='table' needs the generated kernel"
+    if np.any(mp[:, MP_H0] != 0.0):
+        return "plunge needs the generated kernel"
+    for col, what in ((MP_DPSI, "steps per cycle"), (MP_OMEGA, "frequency"), (MP_FD, "motion type")):
+        if np.any(mp[:, col] != mp[0, col]):
+            return f"the vectorised kernel needs one {what} for all sections"
+    return ""
+
+
+def _bucket_grid(xs: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Bucket grid of the knots ``xs``: ``(start index per bucket, x0, 1/h)``, ``h`` half the smallest spacing.
+
+    Bucket ``k`` covers ``[x0 + k h, x0 + (k + 1) h)`` and holds at most one knot; its entry is the largest knot
+    index ``i <= n - 2`` with ``xs[i] <= x0 + k h``.
+    """
+    h = 0.5 * float(np.min(np.diff(xs)))
+    nb = int(math.ceil((xs[-1] - xs[0]) / h)) + 1
+    if nb > 2_000_000:
+        from ..errors import PolarError
+
+        raise PolarError(f"the f table's knots are too unevenly spaced for the bucket grid ({nb} buckets)")
+    edges = xs[0] + h * np.arange(nb)
+    idx = np.clip(np.searchsorted(xs, edges, side="right") - 1, 0, xs.size - 2)
+    return idx.astype(np.int64), float(xs[0]), 1.0 / h
+
+
+def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(P [n_fields, N], f knots, f values, bucket starts)`` for the sections (one column per section)."""
+    cols = []
+    fx, fy, bk = [], [], []
+    f_at, b_at = 0, 0
+    for m in sections.models:
+        kp = m.kp
+        row = {}
+        for name in P_FIELDS[:43]:
+            v = getattr(kp, name)
+            row[name] = float(v[0]) if isinstance(v, np.ndarray) else float(v)
+        xs = np.asarray(kp.f_alpha, dtype=float)
+        ys = np.asarray(kp.f_value[0], dtype=float)
+        idx, x0, inv = _bucket_grid(xs)
+        row.update(f_off=f_at, f_n=xs.size, b_off=b_at, b_x0=x0, b_inv=inv, b_n=idx.size)
+        fx.append(xs)
+        fy.append(ys)
+        bk.append(idx)
+        f_at += xs.size
+        b_at += idx.size
+        cols.append([row[name] for name in P_FIELDS])
+    table = np.array(cols, dtype=float).T  # [field, distinct model]
+    p = np.ascontiguousarray(table[:, sections.index])
+    p[P_CHORD] = sections.chord
+    return p, np.concatenate(fx), np.concatenate(fy), np.concatenate(bk)
+
+
+# ----------------------------------------------------------------------------- lane helpers
+@jit_inline
+def _deficiency(d_prev, dx, decay):
+    """spec/MODELS.md Eq. (0.1), as :func:`dynstall.numerics.deficiency`: ``(D e^{-r/2} + dx) e^{-r/2}``."""
+    half = vexp(-0.5 * decay)
+    return (d_prev * half + dx) * half
+
+
+@jit_inline
+def _rate_decay(half_ds, tconst):
+    """``dt / T`` of the impulsive lags, as ``lb_step``'s ``_decay`` (a large value for a vanishing constant)."""
+    safe = tconst if tconst > 1e-300 else 1.0
+    r = half_ds / safe
+    return r if tconst > 1e-300 else 1e30
+
+
+@jit_inline
+def _wrap(x):
+    """:func:`dynstall.numerics.wrap_pi` without the modulo (``x - 2 pi floor((x + pi) / 2 pi)`` out of range)."""
+    two_pi = 2.0 * math.pi
+    w = (x + math.pi) - two_pi * np.floor((x + math.pi) / two_pi) - math.pi
+    return x if (x >= -math.pi) & (x < math.pi) else w
+
+
+@jit_inline
+def _f_exponential(x_abs, a_break, s_lo, s_hi):
+    """LC89 Eq. (21) on one side of alpha0 (``x_abs``: distance from alpha0, ``a_break``: alpha1 - alpha0)."""
+    below = x_abs <= a_break
+    e = vexp(((x_abs - a_break) / s_lo) if below else ((a_break - x_abs) / s_hi))
+    return (1.0 - 0.3 * e) if below else (0.04 + 0.66 * e)
+
+
+@jit_inline
+def _sample(psi, w, fd, c, th0, th1, pha, m0, m1, phm, sound, xp, u0, z):
+    """Harmonic motion sample at phase ``psi``: the formulas of :func:`dynstall.kernels.inputs.harmonic_sample`
+    without plunge (scalars: chord and the ``MP_*`` entries of the section).  Returns ``(alpha, q, speed, mach,
+    analytic alpha_dot)``."""
+    s, co = vsincos(psi + pha)
+    theta = xmul(th0 + xmul(th1, s, z), DEG, z)  # xmul: products that feed a sum round as in the reference
+    theta_dot = xmul(th1 * DEG * w, co, z)
+    sm, _cm = vsincos(psi + phm)
+    mach_fd = m0 + xmul(m1, sm, z)
+    mach = mach_fd if fd else m0
+    speed = (mach_fd * sound) if fd else u0
+    arm = 0.25 - xp
+    alpha = theta + theta_dot * c * arm / (speed if speed > 1e-12 else 1e-12)
+    theta_ddot = -th1 * DEG * w * w * s
+    q = theta_dot * c / (speed if speed > SPEED_FLOOR else SPEED_FLOOR)
+    return alpha, q, speed, mach, theta_dot + theta_ddot * c * arm / speed
+
+
+#: entries of the shared difference coefficients (one set per step, see :func:`grad_coefficients`)
+(G_CASE, G_A0, G_A1, G_A2, G_ADEN, G_Q0, G_Q1, G_Q2, G_QDEN) = range(9)
+G_SIZE = 9
+
+
+@jit_inline
+def grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g):
+    """The coefficients of ``numpy.gradient`` at sample ``n`` (as :func:`dynstall.kernels.inputs._gradient`), for
+    every lane at once: alpha with edge order 1, q with edge order 2.
+
+    ``g[G_CASE]``: 0 first sample, 1 interior, 2 last.  A non-zero ``*DEN`` means the difference form
+    ``(v_hi - v_lo) / den``; else the three-point form ``c0 v_a + c1 v_b + c2 v_c`` on the case's three samples
+    (``n, n+1, 2`` at the start, ``n-1, n, n+1`` inside, ``n-2, n-1, n`` at the end).
+    ``dx > 0``: uniform grid (numpy's uniform formulas).  ``t_*``: times of samples n-2 .. n+1 and of sample 2.
+    """
+    for k in range(G_SIZE):
+        g[k] = 0.0
+    if n == 0:
+        g[G_CASE] = 0.0
+        g[G_ADEN] = dx if dx > 0.0 else t_p1 - t_0
+        if dx > 0.0:
+            g[G_Q0] = -1.5 / dx
+            g[G_Q1] = 2.0 / dx
+            g[G_Q2] = -0.5 / dx
+        else:
+            dx1 = t_p1 - t_0
+            dx2 = t_2 - t_p1
+            g[G_Q0] = -(2.0 * dx1 + dx2) / (dx1 * (dx1 + dx2))
+            g[G_Q1] = (dx1 + dx2) / (dx1 * dx2)
+            g[G_Q2] = -dx1 / (dx2 * (dx1 + dx2))
+    elif n == n_samples - 1:
+        g[G_CASE] = 2.0
+        g[G_ADEN] = dx if dx > 0.0 else t_0 - t_m1
+        if dx > 0.0:
+            g[G_Q0] = 0.5 / dx
+            g[G_Q1] = -2.0 / dx
+            g[G_Q2] = 1.5 / dx
+        else:
+            dx1 = t_m1 - t_m2
+            dx2 = t_0 - t_m1
+            g[G_Q0] = dx2 / (dx1 * (dx1 + dx2))
+            g[G_Q1] = -(dx2 + dx1) / (dx1 * dx2)
+            g[G_Q2] = (2.0 * dx2 + dx1) / (dx2 * (dx1 + dx2))
+    else:
+        g[G_CASE] = 1.0
+        if dx > 0.0:
+            g[G_ADEN] = 2.0 * dx
+            g[G_QDEN] = 2.0 * dx
+        else:
+            dx1 = t_0 - t_m1
+            dx2 = t_p1 - t_0
+            a = -dx2 / (dx1 * (dx1 + dx2))
+            b = (dx2 - dx1) / (dx1 * dx2)
+            c = dx1 / (dx2 * (dx1 + dx2))
+            g[G_A0] = a
+            g[G_A1] = b
+            g[G_A2] = c
+            g[G_Q0] = a
+            g[G_Q1] = b
+            g[G_Q2] = c
+
+
+@jit_inline
+def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
+    """Multipliers on T_f and T_v (spec/MODELS.md §1.7), the rules of ``beddoes_leishman.tc_rules`` as selects."""
+    vrtx = (tau > 0.0) & (tau <= tvl)
+    past = (tau > tvl) & (tau <= 2.0 * tvl)
+    # (A) lb89
+    ff_a = 0.5 if vrtx else (4.0 if past else (0.5 if ((not increasing) & (not lesf)) else 1.0))
+    fv_a = 1.0 if (increasing & vrtx) else 0.5
+    # (B) OpenFAST UAMod 3 sigma1 (on T_f) and sigma3 (on T_v)
+    s1_sep = 2.0 if (not increasing) else (1.0 if (not lesf) else (2.0 if fpp <= 0.7 else 1.75))
+    s1_att = 0.75 if increasing else (0.25 if vrtx else (0.5 if (not lesf) else 1.0))
+    s1 = s1_sep if tesf else s1_att
+    in_tv = (tau >= tvl) & (tau <= 2.0 * tvl)
+    s3 = (3.0 if tesf else 4.0) if in_tv else ((1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0))
+    s3 = 1.0 if ((not tesf) & q_toward) else s3
+    ff_b = 1.0 / s1
+    fv_b = 1.0 / s3
+    ff = 1.0 if tc == TC_FIXED else (ff_a if tc == TC_LB89 else ff_b)  # tc: the mode as a float
+    fv = 1.0 if tc == TC_FIXED else (fv_a if tc == TC_LB89 else fv_b)
+    return ff, fv
+
+
+# ----------------------------------------------------------------------------- the motion generator
+# Products that feed a sum go through xmul (never fused into a multiply-add): at a turning point of the motion the
+# finite-difference rate is zero exactly in the generated kernel (equal samples either side), and the model's
+# time constants switch on its sign; a fused three-point formula rounds differently and can give -1e-17 instead,
+# which moves f'' by 1e-3 for a while.  So the samples and differences below round as in kernels/inputs.py.
+@jit_inline
+def generate_start(mp, W, nb, dpsi, w, fd, zero):
+    """Sample 0 into the window of every lane, and q of sample 2 (for the second-order start of q_dot)."""
+    for j in range(nb):
+        i = j
+        a, q, s, m, d = _sample(
+            0 * dpsi, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
+            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
+        )  # fmt: skip
+        W[GA_M1, j] = 0.0
+        W[GQ_M2, j] = 0.0
+        W[GQ_M1, j] = 0.0
+        W[GA_0, j] = a
+        W[GQ_0, j] = q
+        W[GS_0, j] = s
+        W[GM_0, j] = m
+        W[GD_0, j] = d
+        _a2, q2, _s2, _m2, _d2 = _sample(
+            2 * dpsi, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
+            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
+        )  # fmt: skip
+        W[GQ_2, j] = q2
+
+
+@jit_inline
+def generate(mp, W, g, nb, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
+    """The input row of sample ``n`` for every lane (rows ``GU_*`` of ``W``); the window moves on by one sample.
+
+    As :func:`dynstall.kernels.inputs.harmonic_row`: ``alpha_dot`` by ``numpy.gradient`` of alpha (edge order 1;
+    analytic for ``SinusoidalPitch``), ``q_dot`` by ``numpy.gradient`` of q (edge order 2).
+    """
+    grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g)
+    case = g[G_CASE]
+    ca0, ca1, ca2, aden = g[G_A0], g[G_A1], g[G_A2], g[G_ADEN]
+    cq0, cq1, cq2, qden = g[G_Q0], g[G_Q1], g[G_Q2], g[G_QDEN]
+    psi_next = (n + 1) * dpsi
+    for j in range(nb):
+        i = j
+        ap1, qp1, sp1, mp1, dp1 = _sample(
+            psi_next, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
+            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
+        )  # fmt: skip
+        am1 = W[GA_M1, j]
+        a_n = W[GA_0, j]
+        hi = a_n if case == 2.0 else ap1
+        lo_ = a_n if case == 0.0 else am1
+        adot_diff = (hi - lo_) / aden
+        adot_3 = xmul(ca0, am1, zero) + xmul(ca1, a_n, zero) + xmul(ca2, ap1, zero)
+        adot_fd = adot_diff if aden != 0.0 else adot_3
+        qm2 = W[GQ_M2, j]
+        qm1 = W[GQ_M1, j]
+        q = W[GQ_0, j]
+        va = q if case == 0.0 else (qm2 if case == 2.0 else qm1)
+        vb = qp1 if case == 0.0 else (qm1 if case == 2.0 else q)
+        vc = W[GQ_2, j] if case == 0.0 else (q if case == 2.0 else qp1)
+        qdot_3 = xmul(cq0, va, zero) + xmul(cq1, vb, zero) + xmul(cq2, vc, zero)
+        qdot_diff = (qp1 - qm1) / qden
+        W[GU_A, j] = a_n
+        W[GU_AD, j] = adot_fd if fd else W[GD_0, j]
+        W[GU_Q, j] = q
+        W[GU_QD, j] = qdot_diff if qden != 0.0 else qdot_3
+        W[GU_S, j] = W[GS_0, j]
+        W[GU_M, j] = W[GM_0, j]
+        W[GA_M1, j] = a_n
+        W[GA_0, j] = ap1
+        W[GQ_M2, j] = qm1
+        W[GQ_M1, j] = q
+        W[GQ_0, j] = qp1
+        W[GS_0, j] = sp1
+        W[GM_0, j] = mp1
+        W[GD_0, j] = dp1
+
+
+# ----------------------------------------------------------------------------- the lane step
+@jit_inline
+def lanes_attached(Pb, W, nb, first, dt):
+    """First part of one Leishman-Beddoes step for every lane of the block, on the input rows made by
+    :func:`generate`: the equations of ``lb_step`` in the same order, up to the angle ``alpha_f`` at which the
+    static ``f`` is read.  Writes its part of the new state and the temporaries ``T_*``."""
+    for j in range(nb):
+        alpha = W[GU_A, j]
+        adot = W[GU_AD, j]
+        q = W[GU_Q, j]
+        qdot = W[GU_QD, j]
+        speed = W[GU_S, j]
+        speed = speed if speed > SPEED_FLOOR else SPEED_FLOOR
+        mach = W[GU_M, j]
+
+        chord = Pb[P_CHORD, j]
+        c_over_v = chord / speed
+        ds = 2.0 * dt / c_over_v  # semichords travelled, ds = 2 V dt / c
+        beta2 = 1.0 - mach * mach
+        cn_alpha = Pb[P_CNA, j]
+        alpha0 = Pb[P_A0, j]
+        cn1 = Pb[P_CN1, j]
+        cn2 = Pb[P_CN2, j]
+        a1 = Pb[P_A1, j]
+        a2 = Pb[P_A2, j]
+        b1 = Pb[P_B1, j]
+        b2 = Pb[P_B2, j]
+        a3 = Pb[P_A3, j]
+        a4 = Pb[P_A4, j]
+        b3 = Pb[P_B3, j]
+        b4 = Pb[P_B4, j]
+        a5 = Pb[P_A5, j]
+        b5 = Pb[P_B5, j]
+
+        # --- attached flow, circulatory: Eqs. (1.1)-(1.3); App6 Eqs. (4)-(9); LC89 Eq. (9)
+        a34 = alpha + 0.5 * q
+        da34 = 0.0 if first else _wrap(a34 - W[S_A34, j])
+        x1 = _deficiency(W[S_X1, j], a1 * da34, b1 * beta2 * ds)
+        x2 = _deficiency(W[S_X2, j], a2 * da34, b2 * beta2 * ds)
+        alpha_e = a34 - x1 - x2
+        cnc = cn_alpha * (alpha_e - alpha0)
+
+        # --- impulsive normal force: Eqs. (1.4)-(1.6); App6 Eqs. (10)-(11); attached.k_alpha, k_q
+        beta = math.sqrt(1.0 - mach * mach)
+        ab = a1 * b1 + a2 * b2
+        kf = Pb[P_KF, j]
+        ka = kf / ((1.0 - mach) + math.pi * beta * mach * mach * ab)
+        kq = kf / ((1.0 - mach) + 2.0 * math.pi * beta * mach * mach * ab)
+        dadot = 0.0 if first else adot - W[S_ADOT, j]
+        dqdot = 0.0 if first else qdot - W[S_QDOT, j]
+        half_ds = 0.5 * ds
+        da = _deficiency(W[S_DA, j], dadot, _rate_decay(half_ds, ka * mach))
+        dq_ = _deficiency(W[S_DQ, j], dqdot, _rate_decay(half_ds, kq * mach))
+        cni_a = 4.0 * ka * c_over_v * (adot - da)  # Eq. (1.5)
+        cni_q = kq * c_over_v * (qdot - dq_)  # Eq. (1.6), plus sign (P1.3)
+        cni = cni_a + cni_q
+        cnp = cnc + cni  # Eq. (1.7)
+
+        # --- attached pitching moment: App6 Eqs. (13)-(22); attached.k_alpha_m, k_q_m
+        kam = (a3 * b4 + a4 * b3) / (b3 * b4 * (1.0 - mach))
+        kqm = 7.0 / (15.0 * (1.0 - mach) + 3.0 * math.pi * beta * mach * mach * a5 * b5)
+        dm3 = _deficiency(W[S_DM3, j], dadot, _rate_decay(half_ds, b3 * kam * mach))
+        dm4 = _deficiency(W[S_DM4, j], dadot, _rate_decay(half_ds, b4 * kam * mach))
+        cmi_a = -c_over_v * kam * (a3 * b3 * (adot - dm3) + a4 * b4 * (adot - dm4))  # App6 Eq. (16)
+        dmq = _deficiency(W[S_DMQ, j], dqdot, _rate_decay(half_ds, kqm * mach))
+        cmi_q = -(7.0 / 12.0) * kqm * c_over_v * (qdot - dmq)  # App6 Eq. (20)
+        dq = 0.0 if first else q - W[S_Q, j]
+        kq3 = _deficiency(W[S_KQ3, j], a5 * dq, b5 * beta2 * ds)
+        cmc_q = -(cn_alpha / 16.0) * (q - kq3)  # App6 Eqs. (13)-(14)
+
+        # --- leading-edge pressure lag: Eq. (1.8); LC89 Eqs. (17)-(18); time-constant factors §1.7
+        dcnp = 0.0 if first else cnp - W[S_CNP, j]
+        lesf_prev = W[S_LESF, j] > 0.5
+        increasing = adot * (alpha - alpha0) >= 0.0
+        tvl = Pb[P_TVL, j]
+        tc = Pb[P_TC, j]
+        fp_prev = W[S_FP, j]
+        fpp_prev = W[S_FPP, j]
+        tesf = fp_prev < fpp_prev
+        q_toward = W[S_QDOT, j] * (W[S_A34, j] - alpha0) < 0.0
+        ff, fv = _tc_factors(tc, tvl, W[S_TAU, j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
+        ff = 1.0 if first else ff
+        fv = 1.0 if first else fv
+        dp = _deficiency(W[S_DP, j], dcnp, ds / Pb[P_TP, j])
+        cn_prime = cnp - dp
+        lesf = (Pb[P_VORTEX, j] == 1.0) & ((cn_prime > cn1) | (cn_prime < cn2))
+
+        # --- trailing-edge separation: Eqs. (1.9)-(1.10); LC89 Eqs. (21), (24)-(25); App6 Eqs. (26)-(29)
+        alpha_f = cn_prime / cn_alpha + alpha0
+
+        W[T_ALPHA_E, j] = alpha_e
+        W[T_CNC, j] = cnc
+        W[T_CNI, j] = cni
+        W[T_CN_PRIME, j] = cn_prime
+        W[T_LESF, j] = 1.0 if lesf else 0.0
+        W[T_INC, j] = 1.0 if increasing else 0.0
+        W[T_FF, j] = ff
+        W[T_FV, j] = fv
+        W[T_DS, j] = ds
+        W[T_CM_ATT, j] = cmc_q + cmi_a + cmi_q
+        W[T_ALPHA_F, j] = alpha_f
+        W[S_X1, j] = x1
+        W[S_X2, j] = x2
+        W[S_DA, j] = da
+        W[S_DQ, j] = dq_
+        W[S_DM3, j] = dm3
+        W[S_DM4, j] = dm4
+        W[S_DMQ, j] = dmq
+        W[S_KQ3, j] = kq3
+        W[S_DP, j] = dp
+        W[S_A34, j] = a34
+        W[S_ADOT, j] = adot
+        W[S_Q, j] = q
+        W[S_QDOT, j] = qdot
+        W[S_CNP, j] = cnp
+        W[W_Y + Y_CNP, j] = cnp
+
+
+@jit_inline
+def lookup(Pb, fx, fy, bk, W, nb):
+    """The static ``f`` table at ``alpha_f`` for every lane (its own loop: a look-up at a computed index keeps LLVM
+    from vectorising the loop it is in, so the other two parts stay vectorised)."""
+    for j in range(nb):
+        alpha_f = W[T_ALPHA_F, j]
+        # static f from the table: the interval of numerics.interp found on the bucket grid, end values held
+        off = int(Pb[P_FOFF, j])
+        n_f = int(Pb[P_FN, j])
+        x0 = Pb[P_BX0, j]
+        kb = min(max(int((alpha_f - x0) * Pb[P_BINV, j]), 0), int(Pb[P_BN, j]) - 1) if alpha_f > x0 else 0
+        k_lo = bk[int(Pb[P_BOFF, j]) + kb]
+        k_lo = k_lo - 1 if (fx[off + k_lo] > alpha_f) & (k_lo > 0) else k_lo
+        k_lo = k_lo + 1 if (fx[off + k_lo + 1] <= alpha_f) & (k_lo < n_f - 2) else k_lo
+        xa_ = fx[off + k_lo]
+        ya_ = fy[off + k_lo]
+        t_f = (alpha_f - xa_) / (fx[off + k_lo + 1] - xa_)
+        f_tab = ya_ + t_f * (fy[off + k_lo + 1] - ya_)
+        f_first = fy[off]
+        f_last = fy[off + n_f - 1]
+        f_tab = f_first if alpha_f <= fx[off] else f_tab
+        f_tab = f_last if alpha_f >= fx[off + n_f - 1] else f_tab
+        W[T_F_TABLE, j] = f_tab
+
+
+@jit_inline
+def lanes_separated(Pb, W, nb, first):
+    """Second part of the step for every lane of the block: separation point, vortex, chord force, moment and the
+    outputs (``lb_step`` from Eq. 1.9 on)."""
+    for j in range(nb):
+        alpha = W[GU_A, j]
+        alpha0 = Pb[P_A0, j]
+        cn_alpha = Pb[P_CNA, j]
+        cn1 = Pb[P_CN1, j]
+        cn2 = Pb[P_CN2, j]
+        tvl = Pb[P_TVL, j]
+        tc = Pb[P_TC, j]
+        alpha_e = W[T_ALPHA_E, j]
+        cnc = W[T_CNC, j]
+        cni = W[T_CNI, j]
+        cn_prime = W[T_CN_PRIME, j]
+        lesf = W[T_LESF, j] > 0.5
+        increasing = W[T_INC, j] > 0.5
+        ff = W[T_FF, j]
+        fv = W[T_FV, j]
+        ds = W[T_DS, j]
+        alpha_f = W[T_ALPHA_F, j]
+        f_tab = W[T_F_TABLE, j]
+        fp_prev = W[S_FP, j]
+        xa = alpha_f - alpha0
+        f_pos = _f_exponential(xa, Pb[P_AL1, j] - alpha0, Pb[P_S1, j], Pb[P_S2, j])
+        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2, j], Pb[P_S3, j], Pb[P_S4, j])
+        f_exp = f_pos if xa >= 0.0 else f_neg
+        fp = f_tab if Pb[P_FMODE, j] == 0.0 else f_exp
+        dfp = 0.0 if first else fp - fp_prev
+        dff = _deficiency(W[S_DF, j], dfp, ds / (Pb[P_TF, j] * ff))
+        fpp = fp - dff
+        fpp = 0.0 if fpp < 0.0 else (1.0 if fpp > 1.0 else fpp)  # numerics.clip
+        sqf = math.sqrt(fpp)
+        kn = 0.25 * (1.0 + sqf) * (1.0 + sqf)
+        cnf = cn_alpha * kn * (alpha_e - alpha0) + cni  # Eq. (1.11)
+
+        # --- vortex clock (semichords), secondary shedding §1.8
+        tau_prev = W[S_TAU, j]
+        tau_lesf = tau_prev + ds
+        shed = (Pb[P_SEC, j] == 1.0) & (tau_lesf >= tvl + 2.0 * (1.0 - fpp) / Pb[P_ST, j])
+        tau_lesf = 0.0 if shed else tau_lesf
+        tau_conv = (tau_prev + ds) if ((tau_prev > 0.0) & (tau_prev <= tvl)) else 0.0
+        tau = tau_lesf if lesf else tau_conv
+        tau = 0.0 if first else tau
+
+        # --- vortex lift: Eqs. (1.14)-(1.15); LC89 Eq. (32); App6 Eqs. (34)-(35)
+        cv = cnc * (1.0 - kn)
+        dcv = 0.0 if first else cv - W[S_CV, j]
+        feeding = (tau > 0.0) & (tau <= Pb[P_FEED, j] * tvl)
+        feeding = (feeding & increasing) if tc == TC_LB89 else feeding
+        r_v = ds / (Pb[P_TV, j] * fv)
+        h_v = vexp(-0.5 * r_v)
+        cnv_prev = W[S_CNV, j]
+        cnv = ((cnv_prev * h_v + dcv) * h_v) if feeding else (cnv_prev * vexp(-r_v))
+
+        # --- vortex centre of pressure and moment: Eqs. (1.16)-(1.17); App6 Eq. (39)
+        ratio = tau / tvl
+        _s, cos_v = vsincos(math.pi * (ratio if ratio < 1.0 else 1.0))
+        cpv = (Pb[P_XCP, j] * (1.0 - cos_v)) if tau > 0.0 else W[S_CPV, j]
+        cmv = -cpv * cnv
+
+        # --- chord force: Eq. (1.12) (App6 Eqs. 12, 31), post-stall drop §1.6
+        ae_t = -1.047 if alpha_e < -1.047 else (1.047 if alpha_e > 1.047 else alpha_e)
+        s_e, c_e = vsincos(ae_t)
+        ccp = cn_alpha * (alpha_e - alpha0) * (s_e / c_e)
+        cc = Pb[P_ETA, j] * ccp * sqf
+        df_ = Pb[P_DF, j]
+        phi = (df_ * (cn_prime - cn1)) if cn_prime > cn1 else ((df_ * (cn2 - cn_prime)) if cn_prime < cn2 else 0.0)
+        log_f = vlog(fpp)
+        drop = vexp(phi * log_f)  # f''^phi
+        cc = (cc * drop) if ((Pb[P_CCDROP, j] == 1.0) & (phi > 0.0)) else cc
+
+        # --- pitching moment: Eq. (1.13) (LC89 Eqs. 22, 28; App6 Eqs. 32-33, 44)
+        cn_ref = (cn_alpha * kn * (alpha_e - alpha0)) if Pb[P_MREF, j] == 0.0 else cnc
+        m = Pb[P_M, j]
+        fm = (fpp * fpp) if m == 2.0 else vexp(m * log_f)  # f''^m
+        s_m, _c = vsincos(math.pi * fm)
+        xcp = Pb[P_K0, j] + Pb[P_K1, j] * (1.0 - fpp) + Pb[P_K2, j] * s_m
+        cmf = xcp * cn_ref + Pb[P_CM0, j]
+        cm = cmf + cmv + W[T_CM_ATT, j]
+
+        # --- totals: §1.9; App6 Eqs. (40)-(43)
+        cn = cnf + cnv
+        sa, ca = vsincos(alpha)
+        W[W_Y + Y_CN, j] = cn
+        W[W_Y + Y_CC, j] = cc
+        W[W_Y + Y_CL, j] = cn * ca + cc * sa
+        W[W_Y + Y_CD, j] = cn * sa - cc * ca + Pb[P_CD0, j]
+        W[W_Y + Y_CM, j] = cm
+        W[W_Y + Y_F, j] = fpp
+        W[W_Y + Y_ALPHA_E, j] = alpha_e
+        W[W_Y + Y_CN_PRIME, j] = cn_prime
+        W[W_Y + Y_F_PRIME, j] = fp
+        W[W_Y + Y_CNV, j] = cnv
+        W[W_Y + Y_CMV, j] = cmv
+        W[W_Y + Y_TAU, j] = tau
+        W[W_Y + Y_CNI, j] = cni
+        W[W_Y + 14, j] = alpha
+
+        W[S_DF, j] = dff
+        W[S_TAU, j] = tau
+        W[S_CNV, j] = cnv
+        W[S_CPV, j] = cpv
+        W[S_FP, j] = fp
+        W[S_CV, j] = cv
+        W[S_FPP, j] = fpp
+        W[S_LESF, j] = 1.0 if lesf else 0.0
+
+
+# ----------------------------------------------------------------------------- the block and the batch
+@njit_simd
+def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start, every, x_out, out, zero):
+    """Sections ``lo .. hi-1`` over all samples, as one block of lanes (see the module docstring)."""
+    nb = hi - lo
+    # the block's own arrays have a row length known at compile time (BLOCK): LLVM then sees that rows do not
+    # overlap, and needs no run-time alias checks to vectorise the loops over lanes
+    W = np.zeros((N_WORK, BLOCK))
+    pb = np.zeros((P.shape[0], BLOCK))
+    mpb = np.zeros((mp.shape[0], BLOCK))
+    for j in range(nb):
+        for r in range(P.shape[0]):
+            pb[r, j] = P[r, lo + j]
+        for r in range(mp.shape[0]):
+            mpb[r, j] = mp[r, lo + j]
+    g = np.zeros(G_SIZE)
+    generate_start(mpb, W, nb, dpsi, w, fd, zero)
+    t_2 = (2 * dpsi) / w
+    t_m2 = 0.0
+    t_m1 = 0.0
+    countdown = start  # samples to go until the next kept one
+    k = 0
+    for n in range(n_samples):
+        t_0 = (n * dpsi) / w  # the time of sample n as harmonic_sample computes it (psi / omega)
+        t_p1 = ((n + 1) * dpsi) / w
+        generate(mpb, W, g, nb, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero)
+        dt = 0.0 if n == 0 else t_0 - t_m1
+        first = n == 0
+        lanes_attached(pb, W, nb, first, dt)
+        lookup(pb, fx, fy, bk, W, nb)
+        lanes_separated(pb, W, nb, first)
+        if countdown == 0:
+            for c in range(cols.shape[0]):
+                row = W_Y + 14 if cols[c] < 0 else W_Y + cols[c]
+                for j in range(nb):
+                    out[c, lo + j, k] = W[row, j]
+            k += 1
+            countdown = every
+        countdown -= 1
+        t_m2 = t_m1
+        t_m1 = t_0
+    for j in range(nb):
+        for s_ in range(N_STATES):
+            x_out[lo + j, s_] = W[s_, j]
+
+
+@njit_simd_par
+def run(P, mp, fx, fy, bk, n_samples, dpsi, w, fd, dx, cols, start, every, size, x_out, out, zero):
+    """All sections, in blocks of ``size`` lanes spread over numba's threads."""
+    n = P.shape[1]
+    n_blocks = (n + size - 1) // size
+    for b in prange(n_blocks):
+        lo = b * size
+        hi = min(lo + size, n)
+        run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start, every, x_out, out, zero)
+
+
+def block_size(n: int, threads: int) -> int:
+    """Lanes per block: at most :data:`BLOCK`, and enough blocks to keep every thread busy (a multiple of 4)."""
+    per = -(-n // max(1, threads))
+    return int(max(4, min(BLOCK, 4 * -(-per // 4))))
+
+
+def run_motions(sections, mp: np.ndarray, n_samples: int, cols, start: int, every: int, out, x_out, threads: int):
+    """Run the vectorised kernel for :meth:`dynstall.kernels.Sections.run_motions` (inputs already checked)."""
+    if sections._simd_pack is None:
+        sections._simd_pack = pack(sections)
+    p, fx, fy, bk = sections._simd_pack
+    mpt = np.ascontiguousarray(mp.T)
+    dpsi = float(mp[0, MP_DPSI])
+    w = float(mp[0, MP_OMEGA])
+    dx = dpsi / w if mp[0, MP_UNIFORM] != 0.0 else 0.0
+    run(
+        p, mpt, fx, fy, bk, int(n_samples), dpsi, w, bool(mp[0, MP_FD] != 0.0), dx, np.asarray(cols, dtype=np.int64),
+        int(start), int(every), block_size(sections.n, threads), x_out, out, 0,
+    )  # fmt: skip
