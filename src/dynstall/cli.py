@@ -438,8 +438,16 @@ def rotor(case, model_name, out_dir, no_plot):
 @click.option("--repeats", default=5, show_default=True, type=click.IntRange(min=1), help="Timed repeats.")
 @click.option("--serial", is_flag=True, help="One thread (default: numba's threads over sections when N > 1).")
 @click.option("--baseline", is_flag=True, help="Also time simulate() per section: interpreted and compiled loops.")
+@click.option(
+    "--kernel",
+    type=click.Choice(["auto", "simd", "generic"]),
+    default="auto",
+    show_default=True,
+    help="Batch kernel: vectorised across sections (simd, Leishman-Beddoes), generated around the model's step "
+    "(generic), or simd where it applies (auto).",
+)
 @click.option("--json", "as_json", is_flag=True, help="End with one line: the record as a JSON object.")
-def bench(model_name, sections, steps, repeats, serial, baseline, as_json):
+def bench(model_name, sections, steps, repeats, serial, baseline, kernel, as_json):
     """Time the batch kernel on a stall cycle with time-varying speed (microseconds per section-step).
 
     The median of the repeats is reported, compilation (or loading the disk cache) separately; see
@@ -449,7 +457,7 @@ def bench(model_name, sections, steps, repeats, serial, baseline, as_json):
     from .kernels.bench import bench_simulate
 
     try:
-        rec = run_bench(model_name, sections, steps, repeats=repeats, parallel=False if serial else None)
+        rec = run_bench(model_name, sections, steps, repeats=repeats, parallel=False if serial else None, kernel=kernel)
         if baseline:
             py = bench_simulate(model_name, steps=min(steps, 2000), engine="python", repeats=1)
             nb = bench_simulate(model_name, steps=min(steps, 10_000), engine="numba", repeats=3)
@@ -461,7 +469,8 @@ def bench(model_name, sections, steps, repeats, serial, baseline, as_json):
     m = rec["machine"]
     click.echo(
         f"{rec['model']}: {rec['sections']} sections x {rec['steps']} steps, "
-        f"{rec['us_per_section_step']:.4g} us/section-step (median of {rec['repeats']}; compile/load "
+        f"{rec['us_per_section_step']:.4g} us/section-step ({rec['kernel']} kernel, median of {rec['repeats']}; "
+        "compile/load "
         f"{rec['compile_s']:.2f} s; {m['cpu']}, {m['numba_threads']} threads, load {m['load_average_1min']})"
     )
     if baseline:

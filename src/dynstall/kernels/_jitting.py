@@ -39,7 +39,6 @@ if NO_JIT:  # pragma: no cover - debugging mode
         return fn
 
     njit_simd_par = njit_simd
-    njit_simd_exact = njit_simd
 
     def borrow(arr):
         return arr
@@ -69,14 +68,6 @@ else:
     def njit_simd(fn):
         """Compile ``fn`` for SIMD loops (see ``_SIMD_FLAGS``)."""
         return numba.njit(**_SIMD_FLAGS)(fn)
-
-    def njit_simd_exact(fn):
-        """As :func:`njit_simd` without fused multiply-adds (every operation rounds as written).
-
-        ``fastmath=False`` is given explicitly: numba compiles a callee with its caller's ``fastmath`` unless the
-        callee sets its own.
-        """
-        return numba.njit(cache=True, nogil=True, error_model="numpy", fastmath=False)(fn)
 
     def njit_simd_par(fn):
         """As :func:`njit_simd`, with ``parallel=True``."""

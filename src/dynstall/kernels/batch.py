@@ -37,6 +37,8 @@ from .packing import PackedSections, pack_sections
 
 #: Default output columns.
 DEFAULT_OUTPUTS = ("cn", "cc", "cl", "cd", "cm")
+#: Fewest sections for which ``kernel="auto"`` picks the vectorised kernel (measured: ``benchmarks/README.md``).
+SIMD_MIN_SECTIONS = 64
 
 
 def _per_section(value, n: int, name: str) -> list:
@@ -146,6 +148,7 @@ class Sections:
         self.output_columns = self.models[0].output_columns
         self._module = None
         self._work = None
+        self._simd_pack = None  # the vectorised kernel's parameter arrays (kernels/lb_simd.py), made on first use
 
     def _build(self, polar, params, parameter_set, mach) -> Model:
         cls = self.model_cls
@@ -211,6 +214,7 @@ class Sections:
         last_cycle: bool = False,
         parallel: bool | None = None,
         allow_large_step: bool = False,
+        kernel: str = "auto",
     ) -> BatchResult:
         """Run each section over a harmonic motion generated inside the kernel (no input arrays).
 
@@ -232,7 +236,15 @@ class Sections:
         parallel : bool, optional
             Run sections on numba's threads (default: when there is more than one section); False: on one
             thread (of the same compiled kernel, so the numbers are the same).
+        kernel : {"auto", "simd", "generic"}
+            ``"generic"``: the generated kernel around the model's own step (:mod:`dynstall.kernels.codegen`).
+            ``"simd"``: the Leishman-Beddoes kernel vectorised across sections (:mod:`dynstall.kernels.lb_simd`;
+            same equations, equal to rounding: 1e-10 in the tests, 4e-15 on the benchmark case); an error says
+            why when it does not apply.  ``"auto"`` (default): ``"simd"`` where it applies and there are at least
+            :data:`SIMD_MIN_SECTIONS` sections, else ``"generic"``.  ``result.metadata["kernel"]`` says which ran.
         """
+        if kernel not in ("auto", "simd", "generic"):
+            raise SimulationError(f"kernel must be 'auto', 'simd' or 'generic', got {kernel!r}")
         motions = _per_section(motions, self.n, "motions")
         samples = {m.cycles * m.steps_per_cycle + 1 for m in motions if hasattr(m, "steps_per_cycle")}
         mp = np.array([harmonic_description(m) for m in motions])
@@ -253,16 +265,41 @@ class Sections:
         start, every, n_keep = _keep_plan(n_samples, keep_every, last)
         out = np.empty((len(cols), self.n, n_keep))
         x_out = np.zeros((self.n, self.n_states))
-        self.call(
-            parallel, MODE_HARMONIC, mp=mp, n_samples=n_samples, cols=cols, start=start, every=every, x=x_out, out=out
-        )
+        used = self._choose_kernel(kernel, mp)
+        if used == "simd":
+            from . import lb_simd
+
+            threads = 1 if (parallel is False or self.n == 1) else None
+            with _numba_threads(threads):
+                import numba
+
+                lb_simd.run_motions(self, mp, n_samples, cols, start, every, out, x_out, numba.get_num_threads())
+        else:
+            self.call(
+                parallel, MODE_HARMONIC, mp=mp, n_samples=n_samples, cols=cols, start=start, every=every, x=x_out,
+                out=out,
+            )  # fmt: skip
         return BatchResult(
             columns={name: out[j] for j, name in enumerate(outputs)},
             steps=start + every * np.arange(n_keep),
             dt=dt,
             states=x_out,
             model=self.model_cls.name,
+            metadata={"kernel": used},
         )
+
+    def _choose_kernel(self, kernel: str, mp: np.ndarray) -> str:
+        """``"simd"`` or ``"generic"`` for a run over the harmonic motions ``mp`` (see :meth:`run_motions`)."""
+        if kernel == "generic":
+            return "generic"
+        from . import lb_simd
+
+        why = lb_simd.eligible(self, mp)
+        if kernel == "simd":
+            if why:
+                raise SimulationError(f"kernel='simd' does not apply here: {why}")
+            return "simd"
+        return "simd" if (not why and self.n >= SIMD_MIN_SECTIONS) else "generic"
 
     def run_arrays(
         self,

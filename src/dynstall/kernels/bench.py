@@ -82,8 +82,13 @@ def bench(
     parallel: bool | None = None,
     polar=None,
     keep_every: int = 100,
+    kernel: str = "auto",
 ) -> dict:
-    """Time the batch kernel on the benchmark case; returns the record described in the module docstring."""
+    """Time the batch kernel on the benchmark case; returns the record described in the module docstring.
+
+    ``kernel`` is passed to :meth:`~dynstall.kernels.Sections.run_motions`; the record's ``kernel`` says which
+    one ran.
+    """
     from ..cases import shipped_data
     from ..polar import Polar
     from .batch import Sections
@@ -99,12 +104,12 @@ def bench(
     record["pack_s"] = time.perf_counter() - t0
     warm = case_motions(sections, min(n_steps, STEPS_PER_CYCLE))  # one cycle: compiles (or loads) the kernel
     t0 = time.perf_counter()
-    s.run_motions(warm, keep_every=keep_every, parallel=parallel)
+    s.run_motions(warm, keep_every=keep_every, parallel=parallel, kernel=kernel)
     record["compile_s"] = time.perf_counter() - t0  # compilation or cache load, plus one short run
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        res = s.run_motions(motions, keep_every=keep_every, parallel=parallel)
+        res = s.run_motions(motions, keep_every=keep_every, parallel=parallel, kernel=kernel)
         times.append(time.perf_counter() - t0)
     med = statistics.median(times)
     record["compile_s"] = max(0.0, record["compile_s"] - med * warm[0].cycles / motions[0].cycles)
@@ -112,6 +117,7 @@ def bench(
     record["seconds_all"] = times
     record["us_per_section_step"] = med / (sections * n_steps) * 1e6
     record["parallel"] = s.n > 1 if parallel is None else bool(parallel)
+    record["kernel"] = res.metadata["kernel"]
     record["machine"]["threading_layer"] = _threading_layer()
     record["cn_max"] = float(np.max(res.cn))
     record["finite"] = bool(np.all(np.isfinite(res.cn)))

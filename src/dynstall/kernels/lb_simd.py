@@ -72,7 +72,7 @@ from ..models.beddoes_leishman import (
 )
 from ..motion import DEG
 from ..numerics import jit_inline
-from ._jitting import njit_simd, njit_simd_exact, njit_simd_par, prange
+from ._jitting import njit_simd, njit_simd_par, prange
 from .inputs import (
     MP_CHORD,
     MP_DPSI,
@@ -93,7 +93,7 @@ from .inputs import (
 from .vmath import vexp, vlog, vsincos, xmul
 
 #: Sections advanced together by one thread (the lanes of a block; a multiple of the SIMD width).
-BLOCK = 64
+BLOCK = 32
 
 # ----------------------------------------------------------------------------- per-section parameter rows
 #: Rows of the parameter array ``P [len(P_FIELDS), N]``: the kernel-tuple fields of ``LBKernel`` (one Mach
@@ -318,7 +318,8 @@ def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
     s1_att = 0.75 if increasing else (0.25 if vrtx else (0.5 if (not lesf) else 1.0))
     s1 = s1_sep if tesf else s1_att
     in_tv = (tau >= tvl) & (tau <= 2.0 * tvl)
-    s3 = (3.0 if tesf else 4.0) if in_tv else ((1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0))
+    s3_out = (1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0)
+    s3 = (3.0 if tesf else 4.0) if in_tv else s3_out
     s3 = 1.0 if ((not tesf) & q_toward) else s3
     ff_b = 1.0 / s1
     fv_b = 1.0 / s3
@@ -333,31 +334,55 @@ def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
 # time constants switch on its sign; a fused three-point formula rounds differently and can give -1e-17 instead,
 # which moves f'' by 1e-3 for a while.  So the samples and differences below round as in kernels/inputs.py.
 @jit_inline
-def generate_start(mp, W, nb, dpsi, w, fd, zero):
+def generate_start(mp, W, dpsi, w, fd, zero):
     """Sample 0 into the window of every lane, and q of sample 2 (for the second-order start of q_dot)."""
-    for j in range(nb):
+    for j in range(BLOCK):
         i = j
         a, q, s, m, d = _sample(
-            0 * dpsi, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
-            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
-        )  # fmt: skip
-        W[GA_M1, j] = 0.0
-        W[GQ_M2, j] = 0.0
-        W[GQ_M1, j] = 0.0
-        W[GA_0, j] = a
-        W[GQ_0, j] = q
-        W[GS_0, j] = s
-        W[GM_0, j] = m
-        W[GD_0, j] = d
+            0 * dpsi,
+            w,
+            fd,
+            mp[MP_CHORD * BLOCK + i],
+            mp[MP_TH0 * BLOCK + i],
+            mp[MP_TH1 * BLOCK + i],
+            mp[MP_PHA * BLOCK + i],
+            mp[MP_M0 * BLOCK + i],
+            mp[MP_M1 * BLOCK + i],
+            mp[MP_PHM * BLOCK + i],
+            mp[MP_SOUND * BLOCK + i],
+            mp[MP_XP * BLOCK + i],
+            mp[MP_U0 * BLOCK + i],
+            zero,
+        )
+        W[GA_M1 * BLOCK + j] = 0.0
+        W[GQ_M2 * BLOCK + j] = 0.0
+        W[GQ_M1 * BLOCK + j] = 0.0
+        W[GA_0 * BLOCK + j] = a
+        W[GQ_0 * BLOCK + j] = q
+        W[GS_0 * BLOCK + j] = s
+        W[GM_0 * BLOCK + j] = m
+        W[GD_0 * BLOCK + j] = d
         _a2, q2, _s2, _m2, _d2 = _sample(
-            2 * dpsi, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
-            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
-        )  # fmt: skip
-        W[GQ_2, j] = q2
+            2 * dpsi,
+            w,
+            fd,
+            mp[MP_CHORD * BLOCK + i],
+            mp[MP_TH0 * BLOCK + i],
+            mp[MP_TH1 * BLOCK + i],
+            mp[MP_PHA * BLOCK + i],
+            mp[MP_M0 * BLOCK + i],
+            mp[MP_M1 * BLOCK + i],
+            mp[MP_PHM * BLOCK + i],
+            mp[MP_SOUND * BLOCK + i],
+            mp[MP_XP * BLOCK + i],
+            mp[MP_U0 * BLOCK + i],
+            zero,
+        )
+        W[GQ_2 * BLOCK + j] = q2
 
 
 @jit_inline
-def generate(mp, W, g, nb, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
+def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
     """The input row of sample ``n`` for every lane (rows ``GU_*`` of ``W``); the window moves on by one sample.
 
     As :func:`dynstall.kernels.inputs.harmonic_row`: ``alpha_dot`` by ``numpy.gradient`` of alpha (edge order 1;
@@ -368,96 +393,108 @@ def generate(mp, W, g, nb, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1,
     ca0, ca1, ca2, aden = g[G_A0], g[G_A1], g[G_A2], g[G_ADEN]
     cq0, cq1, cq2, qden = g[G_Q0], g[G_Q1], g[G_Q2], g[G_QDEN]
     psi_next = (n + 1) * dpsi
-    for j in range(nb):
+    for j in range(BLOCK):
         i = j
         ap1, qp1, sp1, mp1, dp1 = _sample(
-            psi_next, w, fd, mp[MP_CHORD, i], mp[MP_TH0, i], mp[MP_TH1, i], mp[MP_PHA, i], mp[MP_M0, i],
-            mp[MP_M1, i], mp[MP_PHM, i], mp[MP_SOUND, i], mp[MP_XP, i], mp[MP_U0, i], zero,
-        )  # fmt: skip
-        am1 = W[GA_M1, j]
-        a_n = W[GA_0, j]
+            psi_next,
+            w,
+            fd,
+            mp[MP_CHORD * BLOCK + i],
+            mp[MP_TH0 * BLOCK + i],
+            mp[MP_TH1 * BLOCK + i],
+            mp[MP_PHA * BLOCK + i],
+            mp[MP_M0 * BLOCK + i],
+            mp[MP_M1 * BLOCK + i],
+            mp[MP_PHM * BLOCK + i],
+            mp[MP_SOUND * BLOCK + i],
+            mp[MP_XP * BLOCK + i],
+            mp[MP_U0 * BLOCK + i],
+            zero,
+        )
+        am1 = W[GA_M1 * BLOCK + j]
+        a_n = W[GA_0 * BLOCK + j]
         hi = a_n if case == 2.0 else ap1
         lo_ = a_n if case == 0.0 else am1
         adot_diff = (hi - lo_) / aden
         adot_3 = xmul(ca0, am1, zero) + xmul(ca1, a_n, zero) + xmul(ca2, ap1, zero)
         adot_fd = adot_diff if aden != 0.0 else adot_3
-        qm2 = W[GQ_M2, j]
-        qm1 = W[GQ_M1, j]
-        q = W[GQ_0, j]
+        qm2 = W[GQ_M2 * BLOCK + j]
+        qm1 = W[GQ_M1 * BLOCK + j]
+        q = W[GQ_0 * BLOCK + j]
         va = q if case == 0.0 else (qm2 if case == 2.0 else qm1)
         vb = qp1 if case == 0.0 else (qm1 if case == 2.0 else q)
-        vc = W[GQ_2, j] if case == 0.0 else (q if case == 2.0 else qp1)
+        vc = W[GQ_2 * BLOCK + j] if case == 0.0 else (q if case == 2.0 else qp1)
         qdot_3 = xmul(cq0, va, zero) + xmul(cq1, vb, zero) + xmul(cq2, vc, zero)
         qdot_diff = (qp1 - qm1) / qden
-        W[GU_A, j] = a_n
-        W[GU_AD, j] = adot_fd if fd else W[GD_0, j]
-        W[GU_Q, j] = q
-        W[GU_QD, j] = qdot_diff if qden != 0.0 else qdot_3
-        W[GU_S, j] = W[GS_0, j]
-        W[GU_M, j] = W[GM_0, j]
-        W[GA_M1, j] = a_n
-        W[GA_0, j] = ap1
-        W[GQ_M2, j] = qm1
-        W[GQ_M1, j] = q
-        W[GQ_0, j] = qp1
-        W[GS_0, j] = sp1
-        W[GM_0, j] = mp1
-        W[GD_0, j] = dp1
+        W[GU_A * BLOCK + j] = a_n
+        W[GU_AD * BLOCK + j] = adot_fd if fd else W[GD_0 * BLOCK + j]
+        W[GU_Q * BLOCK + j] = q
+        W[GU_QD * BLOCK + j] = qdot_diff if qden != 0.0 else qdot_3
+        W[GU_S * BLOCK + j] = W[GS_0 * BLOCK + j]
+        W[GU_M * BLOCK + j] = W[GM_0 * BLOCK + j]
+        W[GA_M1 * BLOCK + j] = a_n
+        W[GA_0 * BLOCK + j] = ap1
+        W[GQ_M2 * BLOCK + j] = qm1
+        W[GQ_M1 * BLOCK + j] = q
+        W[GQ_0 * BLOCK + j] = qp1
+        W[GS_0 * BLOCK + j] = sp1
+        W[GM_0 * BLOCK + j] = mp1
+        W[GD_0 * BLOCK + j] = dp1
 
 
 # ----------------------------------------------------------------------------- the lane step
 @jit_inline
-def lanes_attached(Pb, W, nb, first, dt):
+def lanes_attached(Pb, W, first, dt):
     """First part of one Leishman-Beddoes step for every lane of the block, on the input rows made by
     :func:`generate`: the equations of ``lb_step`` in the same order, up to the angle ``alpha_f`` at which the
     static ``f`` is read.  Writes its part of the new state and the temporaries ``T_*``."""
-    for j in range(nb):
-        alpha = W[GU_A, j]
-        adot = W[GU_AD, j]
-        q = W[GU_Q, j]
-        qdot = W[GU_QD, j]
-        speed = W[GU_S, j]
+    for j in range(BLOCK):
+        alpha = W[GU_A * BLOCK + j]
+        adot = W[GU_AD * BLOCK + j]
+        q = W[GU_Q * BLOCK + j]
+        qdot = W[GU_QD * BLOCK + j]
+        speed = W[GU_S * BLOCK + j]
         speed = speed if speed > SPEED_FLOOR else SPEED_FLOOR
-        mach = W[GU_M, j]
+        mach = W[GU_M * BLOCK + j]
 
-        chord = Pb[P_CHORD, j]
+        chord = Pb[P_CHORD * BLOCK + j]
         c_over_v = chord / speed
         ds = 2.0 * dt / c_over_v  # semichords travelled, ds = 2 V dt / c
         beta2 = 1.0 - mach * mach
-        cn_alpha = Pb[P_CNA, j]
-        alpha0 = Pb[P_A0, j]
-        cn1 = Pb[P_CN1, j]
-        cn2 = Pb[P_CN2, j]
-        a1 = Pb[P_A1, j]
-        a2 = Pb[P_A2, j]
-        b1 = Pb[P_B1, j]
-        b2 = Pb[P_B2, j]
-        a3 = Pb[P_A3, j]
-        a4 = Pb[P_A4, j]
-        b3 = Pb[P_B3, j]
-        b4 = Pb[P_B4, j]
-        a5 = Pb[P_A5, j]
-        b5 = Pb[P_B5, j]
+        cn_alpha = Pb[P_CNA * BLOCK + j]
+        alpha0 = Pb[P_A0 * BLOCK + j]
+        cn1 = Pb[P_CN1 * BLOCK + j]
+        cn2 = Pb[P_CN2 * BLOCK + j]
+        a1 = Pb[P_A1 * BLOCK + j]
+        a2 = Pb[P_A2 * BLOCK + j]
+        b1 = Pb[P_B1 * BLOCK + j]
+        b2 = Pb[P_B2 * BLOCK + j]
+        a3 = Pb[P_A3 * BLOCK + j]
+        a4 = Pb[P_A4 * BLOCK + j]
+        b3 = Pb[P_B3 * BLOCK + j]
+        b4 = Pb[P_B4 * BLOCK + j]
+        a5 = Pb[P_A5 * BLOCK + j]
+        b5 = Pb[P_B5 * BLOCK + j]
 
         # --- attached flow, circulatory: Eqs. (1.1)-(1.3); App6 Eqs. (4)-(9); LC89 Eq. (9)
         a34 = alpha + 0.5 * q
-        da34 = 0.0 if first else _wrap(a34 - W[S_A34, j])
-        x1 = _deficiency(W[S_X1, j], a1 * da34, b1 * beta2 * ds)
-        x2 = _deficiency(W[S_X2, j], a2 * da34, b2 * beta2 * ds)
+        da34 = 0.0 if first else _wrap(a34 - W[S_A34 * BLOCK + j])
+        x1 = _deficiency(W[S_X1 * BLOCK + j], a1 * da34, b1 * beta2 * ds)
+        x2 = _deficiency(W[S_X2 * BLOCK + j], a2 * da34, b2 * beta2 * ds)
         alpha_e = a34 - x1 - x2
         cnc = cn_alpha * (alpha_e - alpha0)
 
         # --- impulsive normal force: Eqs. (1.4)-(1.6); App6 Eqs. (10)-(11); attached.k_alpha, k_q
         beta = math.sqrt(1.0 - mach * mach)
         ab = a1 * b1 + a2 * b2
-        kf = Pb[P_KF, j]
+        kf = Pb[P_KF * BLOCK + j]
         ka = kf / ((1.0 - mach) + math.pi * beta * mach * mach * ab)
         kq = kf / ((1.0 - mach) + 2.0 * math.pi * beta * mach * mach * ab)
-        dadot = 0.0 if first else adot - W[S_ADOT, j]
-        dqdot = 0.0 if first else qdot - W[S_QDOT, j]
+        dadot = 0.0 if first else adot - W[S_ADOT * BLOCK + j]
+        dqdot = 0.0 if first else qdot - W[S_QDOT * BLOCK + j]
         half_ds = 0.5 * ds
-        da = _deficiency(W[S_DA, j], dadot, _rate_decay(half_ds, ka * mach))
-        dq_ = _deficiency(W[S_DQ, j], dqdot, _rate_decay(half_ds, kq * mach))
+        da = _deficiency(W[S_DA * BLOCK + j], dadot, _rate_decay(half_ds, ka * mach))
+        dq_ = _deficiency(W[S_DQ * BLOCK + j], dqdot, _rate_decay(half_ds, kq * mach))
         cni_a = 4.0 * ka * c_over_v * (adot - da)  # Eq. (1.5)
         cni_q = kq * c_over_v * (qdot - dq_)  # Eq. (1.6), plus sign (P1.3)
         cni = cni_a + cni_q
@@ -466,75 +503,76 @@ def lanes_attached(Pb, W, nb, first, dt):
         # --- attached pitching moment: App6 Eqs. (13)-(22); attached.k_alpha_m, k_q_m
         kam = (a3 * b4 + a4 * b3) / (b3 * b4 * (1.0 - mach))
         kqm = 7.0 / (15.0 * (1.0 - mach) + 3.0 * math.pi * beta * mach * mach * a5 * b5)
-        dm3 = _deficiency(W[S_DM3, j], dadot, _rate_decay(half_ds, b3 * kam * mach))
-        dm4 = _deficiency(W[S_DM4, j], dadot, _rate_decay(half_ds, b4 * kam * mach))
+        dm3 = _deficiency(W[S_DM3 * BLOCK + j], dadot, _rate_decay(half_ds, b3 * kam * mach))
+        dm4 = _deficiency(W[S_DM4 * BLOCK + j], dadot, _rate_decay(half_ds, b4 * kam * mach))
         cmi_a = -c_over_v * kam * (a3 * b3 * (adot - dm3) + a4 * b4 * (adot - dm4))  # App6 Eq. (16)
-        dmq = _deficiency(W[S_DMQ, j], dqdot, _rate_decay(half_ds, kqm * mach))
+        dmq = _deficiency(W[S_DMQ * BLOCK + j], dqdot, _rate_decay(half_ds, kqm * mach))
         cmi_q = -(7.0 / 12.0) * kqm * c_over_v * (qdot - dmq)  # App6 Eq. (20)
-        dq = 0.0 if first else q - W[S_Q, j]
-        kq3 = _deficiency(W[S_KQ3, j], a5 * dq, b5 * beta2 * ds)
+        dq = 0.0 if first else q - W[S_Q * BLOCK + j]
+        kq3 = _deficiency(W[S_KQ3 * BLOCK + j], a5 * dq, b5 * beta2 * ds)
         cmc_q = -(cn_alpha / 16.0) * (q - kq3)  # App6 Eqs. (13)-(14)
 
         # --- leading-edge pressure lag: Eq. (1.8); LC89 Eqs. (17)-(18); time-constant factors §1.7
-        dcnp = 0.0 if first else cnp - W[S_CNP, j]
-        lesf_prev = W[S_LESF, j] > 0.5
+        dcnp = 0.0 if first else cnp - W[S_CNP * BLOCK + j]
+        lesf_prev = W[S_LESF * BLOCK + j] > 0.5
         increasing = adot * (alpha - alpha0) >= 0.0
-        tvl = Pb[P_TVL, j]
-        tc = Pb[P_TC, j]
-        fp_prev = W[S_FP, j]
-        fpp_prev = W[S_FPP, j]
+        tvl = Pb[P_TVL * BLOCK + j]
+        tc = Pb[P_TC * BLOCK + j]
+        fp_prev = W[S_FP * BLOCK + j]
+        fpp_prev = W[S_FPP * BLOCK + j]
         tesf = fp_prev < fpp_prev
-        q_toward = W[S_QDOT, j] * (W[S_A34, j] - alpha0) < 0.0
-        ff, fv = _tc_factors(tc, tvl, W[S_TAU, j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
+        q_toward = W[S_QDOT * BLOCK + j] * (W[S_A34 * BLOCK + j] - alpha0) < 0.0
+        ff, fv = _tc_factors(tc, tvl, W[S_TAU * BLOCK + j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
         ff = 1.0 if first else ff
         fv = 1.0 if first else fv
-        dp = _deficiency(W[S_DP, j], dcnp, ds / Pb[P_TP, j])
+        dp = _deficiency(W[S_DP * BLOCK + j], dcnp, ds / Pb[P_TP * BLOCK + j])
         cn_prime = cnp - dp
-        lesf = (Pb[P_VORTEX, j] == 1.0) & ((cn_prime > cn1) | (cn_prime < cn2))
+        lesf = (Pb[P_VORTEX * BLOCK + j] == 1.0) & ((cn_prime > cn1) | (cn_prime < cn2))
 
         # --- trailing-edge separation: Eqs. (1.9)-(1.10); LC89 Eqs. (21), (24)-(25); App6 Eqs. (26)-(29)
         alpha_f = cn_prime / cn_alpha + alpha0
 
-        W[T_ALPHA_E, j] = alpha_e
-        W[T_CNC, j] = cnc
-        W[T_CNI, j] = cni
-        W[T_CN_PRIME, j] = cn_prime
-        W[T_LESF, j] = 1.0 if lesf else 0.0
-        W[T_INC, j] = 1.0 if increasing else 0.0
-        W[T_FF, j] = ff
-        W[T_FV, j] = fv
-        W[T_DS, j] = ds
-        W[T_CM_ATT, j] = cmc_q + cmi_a + cmi_q
-        W[T_ALPHA_F, j] = alpha_f
-        W[S_X1, j] = x1
-        W[S_X2, j] = x2
-        W[S_DA, j] = da
-        W[S_DQ, j] = dq_
-        W[S_DM3, j] = dm3
-        W[S_DM4, j] = dm4
-        W[S_DMQ, j] = dmq
-        W[S_KQ3, j] = kq3
-        W[S_DP, j] = dp
-        W[S_A34, j] = a34
-        W[S_ADOT, j] = adot
-        W[S_Q, j] = q
-        W[S_QDOT, j] = qdot
-        W[S_CNP, j] = cnp
-        W[W_Y + Y_CNP, j] = cnp
+        W[T_ALPHA_E * BLOCK + j] = alpha_e
+        W[T_CNC * BLOCK + j] = cnc
+        W[T_CNI * BLOCK + j] = cni
+        W[T_CN_PRIME * BLOCK + j] = cn_prime
+        W[T_LESF * BLOCK + j] = 1.0 if lesf else 0.0
+        W[T_INC * BLOCK + j] = 1.0 if increasing else 0.0
+        W[T_FF * BLOCK + j] = ff
+        W[T_FV * BLOCK + j] = fv
+        W[T_DS * BLOCK + j] = ds
+        W[T_CM_ATT * BLOCK + j] = cmc_q + cmi_a + cmi_q
+        W[T_ALPHA_F * BLOCK + j] = alpha_f
+        W[S_X1 * BLOCK + j] = x1
+        W[S_X2 * BLOCK + j] = x2
+        W[S_DA * BLOCK + j] = da
+        W[S_DQ * BLOCK + j] = dq_
+        W[S_DM3 * BLOCK + j] = dm3
+        W[S_DM4 * BLOCK + j] = dm4
+        W[S_DMQ * BLOCK + j] = dmq
+        W[S_KQ3 * BLOCK + j] = kq3
+        W[S_DP * BLOCK + j] = dp
+        W[S_A34 * BLOCK + j] = a34
+        W[S_ADOT * BLOCK + j] = adot
+        W[S_Q * BLOCK + j] = q
+        W[S_QDOT * BLOCK + j] = qdot
+        W[S_CNP * BLOCK + j] = cnp
+        W[(W_Y + Y_CNP) * BLOCK + j] = cnp
 
 
 @jit_inline
-def lookup(Pb, fx, fy, bk, W, nb):
+def lookup(Pb, fx, fy, bk, W):
     """The static ``f`` table at ``alpha_f`` for every lane (its own loop: a look-up at a computed index keeps LLVM
     from vectorising the loop it is in, so the other two parts stay vectorised)."""
-    for j in range(nb):
-        alpha_f = W[T_ALPHA_F, j]
+    for j in range(BLOCK):
+        alpha_f = W[T_ALPHA_F * BLOCK + j]
         # static f from the table: the interval of numerics.interp found on the bucket grid, end values held
-        off = int(Pb[P_FOFF, j])
-        n_f = int(Pb[P_FN, j])
-        x0 = Pb[P_BX0, j]
-        kb = min(max(int((alpha_f - x0) * Pb[P_BINV, j]), 0), int(Pb[P_BN, j]) - 1) if alpha_f > x0 else 0
-        k_lo = bk[int(Pb[P_BOFF, j]) + kb]
+        off = int(Pb[P_FOFF * BLOCK + j])
+        n_f = int(Pb[P_FN * BLOCK + j])
+        x0 = Pb[P_BX0 * BLOCK + j]
+        kb = int((alpha_f - x0) * Pb[P_BINV * BLOCK + j]) if alpha_f > x0 else 0
+        kb = min(kb, int(Pb[P_BN * BLOCK + j]) - 1)
+        k_lo = bk[int(Pb[P_BOFF * BLOCK + j]) + kb]
         k_lo = k_lo - 1 if (fx[off + k_lo] > alpha_f) & (k_lo > 0) else k_lo
         k_lo = k_lo + 1 if (fx[off + k_lo + 1] <= alpha_f) & (k_lo < n_f - 2) else k_lo
         xa_ = fx[off + k_lo]
@@ -545,40 +583,40 @@ def lookup(Pb, fx, fy, bk, W, nb):
         f_last = fy[off + n_f - 1]
         f_tab = f_first if alpha_f <= fx[off] else f_tab
         f_tab = f_last if alpha_f >= fx[off + n_f - 1] else f_tab
-        W[T_F_TABLE, j] = f_tab
+        W[T_F_TABLE * BLOCK + j] = f_tab
 
 
 @jit_inline
-def lanes_separated(Pb, W, nb, first):
+def lanes_separated(Pb, W, first):
     """Second part of the step for every lane of the block: separation point, vortex, chord force, moment and the
     outputs (``lb_step`` from Eq. 1.9 on)."""
-    for j in range(nb):
-        alpha = W[GU_A, j]
-        alpha0 = Pb[P_A0, j]
-        cn_alpha = Pb[P_CNA, j]
-        cn1 = Pb[P_CN1, j]
-        cn2 = Pb[P_CN2, j]
-        tvl = Pb[P_TVL, j]
-        tc = Pb[P_TC, j]
-        alpha_e = W[T_ALPHA_E, j]
-        cnc = W[T_CNC, j]
-        cni = W[T_CNI, j]
-        cn_prime = W[T_CN_PRIME, j]
-        lesf = W[T_LESF, j] > 0.5
-        increasing = W[T_INC, j] > 0.5
-        ff = W[T_FF, j]
-        fv = W[T_FV, j]
-        ds = W[T_DS, j]
-        alpha_f = W[T_ALPHA_F, j]
-        f_tab = W[T_F_TABLE, j]
-        fp_prev = W[S_FP, j]
+    for j in range(BLOCK):
+        alpha = W[GU_A * BLOCK + j]
+        alpha0 = Pb[P_A0 * BLOCK + j]
+        cn_alpha = Pb[P_CNA * BLOCK + j]
+        cn1 = Pb[P_CN1 * BLOCK + j]
+        cn2 = Pb[P_CN2 * BLOCK + j]
+        tvl = Pb[P_TVL * BLOCK + j]
+        tc = Pb[P_TC * BLOCK + j]
+        alpha_e = W[T_ALPHA_E * BLOCK + j]
+        cnc = W[T_CNC * BLOCK + j]
+        cni = W[T_CNI * BLOCK + j]
+        cn_prime = W[T_CN_PRIME * BLOCK + j]
+        lesf = W[T_LESF * BLOCK + j] > 0.5
+        increasing = W[T_INC * BLOCK + j] > 0.5
+        ff = W[T_FF * BLOCK + j]
+        fv = W[T_FV * BLOCK + j]
+        ds = W[T_DS * BLOCK + j]
+        alpha_f = W[T_ALPHA_F * BLOCK + j]
+        f_tab = W[T_F_TABLE * BLOCK + j]
+        fp_prev = W[S_FP * BLOCK + j]
         xa = alpha_f - alpha0
-        f_pos = _f_exponential(xa, Pb[P_AL1, j] - alpha0, Pb[P_S1, j], Pb[P_S2, j])
-        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2, j], Pb[P_S3, j], Pb[P_S4, j])
+        f_pos = _f_exponential(xa, Pb[P_AL1 * BLOCK + j] - alpha0, Pb[P_S1 * BLOCK + j], Pb[P_S2 * BLOCK + j])
+        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2 * BLOCK + j], Pb[P_S3 * BLOCK + j], Pb[P_S4 * BLOCK + j])
         f_exp = f_pos if xa >= 0.0 else f_neg
-        fp = f_tab if Pb[P_FMODE, j] == 0.0 else f_exp
+        fp = f_tab if Pb[P_FMODE * BLOCK + j] == 0.0 else f_exp
         dfp = 0.0 if first else fp - fp_prev
-        dff = _deficiency(W[S_DF, j], dfp, ds / (Pb[P_TF, j] * ff))
+        dff = _deficiency(W[S_DF * BLOCK + j], dfp, ds / (Pb[P_TF * BLOCK + j] * ff))
         fpp = fp - dff
         fpp = 0.0 if fpp < 0.0 else (1.0 if fpp > 1.0 else fpp)  # numerics.clip
         sqf = math.sqrt(fpp)
@@ -586,9 +624,9 @@ def lanes_separated(Pb, W, nb, first):
         cnf = cn_alpha * kn * (alpha_e - alpha0) + cni  # Eq. (1.11)
 
         # --- vortex clock (semichords), secondary shedding §1.8
-        tau_prev = W[S_TAU, j]
+        tau_prev = W[S_TAU * BLOCK + j]
         tau_lesf = tau_prev + ds
-        shed = (Pb[P_SEC, j] == 1.0) & (tau_lesf >= tvl + 2.0 * (1.0 - fpp) / Pb[P_ST, j])
+        shed = (Pb[P_SEC * BLOCK + j] == 1.0) & (tau_lesf >= tvl + 2.0 * (1.0 - fpp) / Pb[P_ST * BLOCK + j])
         tau_lesf = 0.0 if shed else tau_lesf
         tau_conv = (tau_prev + ds) if ((tau_prev > 0.0) & (tau_prev <= tvl)) else 0.0
         tau = tau_lesf if lesf else tau_conv
@@ -596,66 +634,66 @@ def lanes_separated(Pb, W, nb, first):
 
         # --- vortex lift: Eqs. (1.14)-(1.15); LC89 Eq. (32); App6 Eqs. (34)-(35)
         cv = cnc * (1.0 - kn)
-        dcv = 0.0 if first else cv - W[S_CV, j]
-        feeding = (tau > 0.0) & (tau <= Pb[P_FEED, j] * tvl)
+        dcv = 0.0 if first else cv - W[S_CV * BLOCK + j]
+        feeding = (tau > 0.0) & (tau <= Pb[P_FEED * BLOCK + j] * tvl)
         feeding = (feeding & increasing) if tc == TC_LB89 else feeding
-        r_v = ds / (Pb[P_TV, j] * fv)
+        r_v = ds / (Pb[P_TV * BLOCK + j] * fv)
         h_v = vexp(-0.5 * r_v)
-        cnv_prev = W[S_CNV, j]
+        cnv_prev = W[S_CNV * BLOCK + j]
         cnv = ((cnv_prev * h_v + dcv) * h_v) if feeding else (cnv_prev * vexp(-r_v))
 
         # --- vortex centre of pressure and moment: Eqs. (1.16)-(1.17); App6 Eq. (39)
         ratio = tau / tvl
         _s, cos_v = vsincos(math.pi * (ratio if ratio < 1.0 else 1.0))
-        cpv = (Pb[P_XCP, j] * (1.0 - cos_v)) if tau > 0.0 else W[S_CPV, j]
+        cpv = (Pb[P_XCP * BLOCK + j] * (1.0 - cos_v)) if tau > 0.0 else W[S_CPV * BLOCK + j]
         cmv = -cpv * cnv
 
         # --- chord force: Eq. (1.12) (App6 Eqs. 12, 31), post-stall drop §1.6
         ae_t = -1.047 if alpha_e < -1.047 else (1.047 if alpha_e > 1.047 else alpha_e)
         s_e, c_e = vsincos(ae_t)
         ccp = cn_alpha * (alpha_e - alpha0) * (s_e / c_e)
-        cc = Pb[P_ETA, j] * ccp * sqf
-        df_ = Pb[P_DF, j]
+        cc = Pb[P_ETA * BLOCK + j] * ccp * sqf
+        df_ = Pb[P_DF * BLOCK + j]
         phi = (df_ * (cn_prime - cn1)) if cn_prime > cn1 else ((df_ * (cn2 - cn_prime)) if cn_prime < cn2 else 0.0)
         log_f = vlog(fpp)
         drop = vexp(phi * log_f)  # f''^phi
-        cc = (cc * drop) if ((Pb[P_CCDROP, j] == 1.0) & (phi > 0.0)) else cc
+        cc = (cc * drop) if ((Pb[P_CCDROP * BLOCK + j] == 1.0) & (phi > 0.0)) else cc
 
         # --- pitching moment: Eq. (1.13) (LC89 Eqs. 22, 28; App6 Eqs. 32-33, 44)
-        cn_ref = (cn_alpha * kn * (alpha_e - alpha0)) if Pb[P_MREF, j] == 0.0 else cnc
-        m = Pb[P_M, j]
+        cn_ref = (cn_alpha * kn * (alpha_e - alpha0)) if Pb[P_MREF * BLOCK + j] == 0.0 else cnc
+        m = Pb[P_M * BLOCK + j]
         fm = (fpp * fpp) if m == 2.0 else vexp(m * log_f)  # f''^m
         s_m, _c = vsincos(math.pi * fm)
-        xcp = Pb[P_K0, j] + Pb[P_K1, j] * (1.0 - fpp) + Pb[P_K2, j] * s_m
-        cmf = xcp * cn_ref + Pb[P_CM0, j]
-        cm = cmf + cmv + W[T_CM_ATT, j]
+        xcp = Pb[P_K0 * BLOCK + j] + Pb[P_K1 * BLOCK + j] * (1.0 - fpp) + Pb[P_K2 * BLOCK + j] * s_m
+        cmf = xcp * cn_ref + Pb[P_CM0 * BLOCK + j]
+        cm = cmf + cmv + W[T_CM_ATT * BLOCK + j]
 
         # --- totals: §1.9; App6 Eqs. (40)-(43)
         cn = cnf + cnv
         sa, ca = vsincos(alpha)
-        W[W_Y + Y_CN, j] = cn
-        W[W_Y + Y_CC, j] = cc
-        W[W_Y + Y_CL, j] = cn * ca + cc * sa
-        W[W_Y + Y_CD, j] = cn * sa - cc * ca + Pb[P_CD0, j]
-        W[W_Y + Y_CM, j] = cm
-        W[W_Y + Y_F, j] = fpp
-        W[W_Y + Y_ALPHA_E, j] = alpha_e
-        W[W_Y + Y_CN_PRIME, j] = cn_prime
-        W[W_Y + Y_F_PRIME, j] = fp
-        W[W_Y + Y_CNV, j] = cnv
-        W[W_Y + Y_CMV, j] = cmv
-        W[W_Y + Y_TAU, j] = tau
-        W[W_Y + Y_CNI, j] = cni
-        W[W_Y + 14, j] = alpha
+        W[(W_Y + Y_CN) * BLOCK + j] = cn
+        W[(W_Y + Y_CC) * BLOCK + j] = cc
+        W[(W_Y + Y_CL) * BLOCK + j] = cn * ca + cc * sa
+        W[(W_Y + Y_CD) * BLOCK + j] = cn * sa - cc * ca + Pb[P_CD0 * BLOCK + j]
+        W[(W_Y + Y_CM) * BLOCK + j] = cm
+        W[(W_Y + Y_F) * BLOCK + j] = fpp
+        W[(W_Y + Y_ALPHA_E) * BLOCK + j] = alpha_e
+        W[(W_Y + Y_CN_PRIME) * BLOCK + j] = cn_prime
+        W[(W_Y + Y_F_PRIME) * BLOCK + j] = fp
+        W[(W_Y + Y_CNV) * BLOCK + j] = cnv
+        W[(W_Y + Y_CMV) * BLOCK + j] = cmv
+        W[(W_Y + Y_TAU) * BLOCK + j] = tau
+        W[(W_Y + Y_CNI) * BLOCK + j] = cni
+        W[(W_Y + 14) * BLOCK + j] = alpha
 
-        W[S_DF, j] = dff
-        W[S_TAU, j] = tau
-        W[S_CNV, j] = cnv
-        W[S_CPV, j] = cpv
-        W[S_FP, j] = fp
-        W[S_CV, j] = cv
-        W[S_FPP, j] = fpp
-        W[S_LESF, j] = 1.0 if lesf else 0.0
+        W[S_DF * BLOCK + j] = dff
+        W[S_TAU * BLOCK + j] = tau
+        W[S_CNV * BLOCK + j] = cnv
+        W[S_CPV * BLOCK + j] = cpv
+        W[S_FP * BLOCK + j] = fp
+        W[S_CV * BLOCK + j] = cv
+        W[S_FPP * BLOCK + j] = fpp
+        W[S_LESF * BLOCK + j] = 1.0 if lesf else 0.0
 
 
 # ----------------------------------------------------------------------------- the block and the batch
@@ -663,18 +701,20 @@ def lanes_separated(Pb, W, nb, first):
 def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start, every, x_out, out, zero):
     """Sections ``lo .. hi-1`` over all samples, as one block of lanes (see the module docstring)."""
     nb = hi - lo
-    # the block's own arrays have a row length known at compile time (BLOCK): LLVM then sees that rows do not
-    # overlap, and needs no run-time alias checks to vectorise the loops over lanes
-    W = np.zeros((N_WORK, BLOCK))
-    pb = np.zeros((P.shape[0], BLOCK))
-    mpb = np.zeros((mp.shape[0], BLOCK))
-    for j in range(nb):
+    # The block's own arrays have rows of BLOCK lanes and the loops over lanes always run BLOCK times (lanes past
+    # the last section repeat the block's first section and are not kept): with the row length and the trip count
+    # known at compile time LLVM sees that rows do not overlap, and vectorises the loops without run-time checks.
+    W = np.zeros(N_WORK * BLOCK)  # row k of lane j at k * BLOCK + j (a flat index LLVM can analyse)
+    pb = np.zeros(P.shape[0] * BLOCK)
+    mpb = np.zeros(mp.shape[0] * BLOCK)
+    for j in range(BLOCK):
+        src = lo + j if j < nb else lo
         for r in range(P.shape[0]):
-            pb[r, j] = P[r, lo + j]
+            pb[r * BLOCK + j] = P[r, src]
         for r in range(mp.shape[0]):
-            mpb[r, j] = mp[r, lo + j]
+            mpb[r * BLOCK + j] = mp[r, src]
     g = np.zeros(G_SIZE)
-    generate_start(mpb, W, nb, dpsi, w, fd, zero)
+    generate_start(mpb, W, dpsi, w, fd, zero)
     t_2 = (2 * dpsi) / w
     t_m2 = 0.0
     t_m1 = 0.0
@@ -683,17 +723,17 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
     for n in range(n_samples):
         t_0 = (n * dpsi) / w  # the time of sample n as harmonic_sample computes it (psi / omega)
         t_p1 = ((n + 1) * dpsi) / w
-        generate(mpb, W, g, nb, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero)
+        generate(mpb, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero)
         dt = 0.0 if n == 0 else t_0 - t_m1
         first = n == 0
-        lanes_attached(pb, W, nb, first, dt)
-        lookup(pb, fx, fy, bk, W, nb)
-        lanes_separated(pb, W, nb, first)
+        lanes_attached(pb, W, first, dt)
+        lookup(pb, fx, fy, bk, W)
+        lanes_separated(pb, W, first)
         if countdown == 0:
             for c in range(cols.shape[0]):
                 row = W_Y + 14 if cols[c] < 0 else W_Y + cols[c]
                 for j in range(nb):
-                    out[c, lo + j, k] = W[row, j]
+                    out[c, lo + j, k] = W[row * BLOCK + j]
             k += 1
             countdown = every
         countdown -= 1
@@ -701,7 +741,7 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
         t_m1 = t_0
     for j in range(nb):
         for s_ in range(N_STATES):
-            x_out[lo + j, s_] = W[s_, j]
+            x_out[lo + j, s_] = W[s_ * BLOCK + j]
 
 
 @njit_simd_par
