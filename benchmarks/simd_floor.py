@@ -14,10 +14,11 @@ which is what a batch target of 0.05 us per section-step would need: per section
 
 and nothing else: no loads of parameters or tables, no branches, no state update beyond what keeps the
 arguments changing.  ``pow`` (the chord-force drop) is left out.  So this is a *lower bound* for a branch-free,
-structure-of-arrays step with these vectorised functions.  The functions are written here (numba does not
-vectorise ``math.exp``/``math.sin`` without Intel's SVML, absent on this machine): ``exp`` by Cody-Waite
-reduction and a degree-13 Taylor polynomial, ``sin``/``cos`` by a three-part reduction by pi/2 and fdlibm's
-kernel polynomials; their accuracy against numpy is printed (relative error, a few 1e-16), so the floor does not
+structure-of-arrays step with these vectorised functions.  The functions (numba does not
+vectorise ``math.exp``/``math.sin`` without Intel's SVML, absent on this machine) in
+:mod:`dynstall.kernels.vmath`, used by the vectorised kernel too: ``exp`` by Cody-Waite reduction and a
+degree-13 Taylor polynomial, ``sin``/``cos`` by a three-part reduction by pi/2 and fdlibm's kernel polynomials;
+their accuracy against numpy is printed (relative error, a few 1e-16), so the floor does not
 come from cutting accuracy.
 
     python benchmarks/simd_floor.py        # prints one JSON object
@@ -37,86 +38,13 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from llvmlite import ir
-from numba import prange, types
-from numba.extending import intrinsic
+from numba import prange
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from floor import floor_loop  # noqa: E402
 
 from dynstall.kernels.bench import bench  # noqa: E402
-
-
-@intrinsic
-def _as_int(typingctx, x):
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.IntType(64))
-
-    return types.int64(types.float64), codegen
-
-
-@intrinsic
-def _as_float(typingctx, x):
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return types.float64(types.int64), codegen
-
-
-_SHIFT = 6755399441055744.0  # 1.5 * 2^52: adding it rounds to an integer held in the low mantissa bits
-_LOG2E = 1.4426950408889634
-_LN2_HI = 6.93147180369123816490e-01  # fdlibm's split of ln 2
-_LN2_LO = 1.90821492927058770002e-10
-_TWO_OVER_PI = 0.6366197723675814
-_PIO2_1 = 1.57079632673412561417e00  # fdlibm's three-part pi/2
-_PIO2_2 = 6.07710050630396597660e-11
-_PIO2_3 = 2.02226624871116645580e-21
-_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
-_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
-_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
-_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
-
-
-@numba.njit(inline="always")
-def vexp(x):
-    """``exp(x)``, branch-free (vectorisable); 0 below -708."""
-    xc = min(max(x, -708.0), 708.0)
-    t = xc * _LOG2E + _SHIFT
-    k = t - _SHIFT
-    r = (xc - k * _LN2_HI) - k * _LN2_LO
-    p = 1.0 / 6227020800.0
-    p = p * r + 1.0 / 479001600.0
-    p = p * r + 1.0 / 39916800.0
-    p = p * r + 1.0 / 3628800.0
-    p = p * r + 1.0 / 362880.0
-    p = p * r + 1.0 / 40320.0
-    p = p * r + 1.0 / 5040.0
-    p = p * r + 1.0 / 720.0
-    p = p * r + 1.0 / 120.0
-    p = p * r + 1.0 / 24.0
-    p = p * r + 1.0 / 6.0
-    p = p * r + 0.5
-    p = p * r + 1.0
-    p = p * r + 1.0
-    v = p * _as_float((_as_int(t) + 1023) << 52)
-    return 0.0 if x < -708.0 else v
-
-
-@numba.njit(inline="always")
-def vsincos(x):
-    """``(sin x, cos x)``, branch-free (vectorisable) for |x| < 1e6."""
-    t = x * _TWO_OVER_PI + _SHIFT
-    k = t - _SHIFT
-    q = _as_int(t) & 3
-    r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3
-    z = r * r
-    s = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))
-    c = 1.0 - 0.5 * z + z * z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6)))))
-    sn = s if (q & 1) == 0 else c
-    cs = c if (q & 1) == 0 else s
-    sn = sn if q < 2 else -sn
-    cs = cs if (q == 0 or q == 3) else -cs
-    return sn, cs
+from dynstall.kernels.vmath import vexp, vsincos  # noqa: E402
 
 
 @numba.njit
