@@ -119,11 +119,13 @@ _W0 = N_STATES
 # then the input row of the step (alpha, alpha_dot, q, q_dot, speed, Mach)
 (GA_M1, GA_0, GQ_M2, GQ_M1, GQ_0, GS_0, GM_0, GD_0, GQ_2) = range(_W0, _W0 + 9)
 (GU_A, GU_AD, GU_Q, GU_QD, GU_S, GU_M) = range(_W0 + 9, _W0 + 15)
+# a new sample (alpha, q, speed, Mach, analytic alpha_dot)
+(GN_A, GN_Q, GN_S, GN_M, GN_D) = range(_W0 + 27, _W0 + 32)
 # temporaries passed between the parts of a step
 (T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_FF, T_FV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE) = range(
     _W0 + 15, _W0 + 27
 )
-W_Y = _W0 + 27  # outputs: the 14 columns of lb_step's row, then the input angle
+W_Y = _W0 + 32  # outputs: the 14 columns of lb_step's row, then the input angle
 N_Y = 15
 N_WORK = W_Y + N_Y
 
@@ -334,51 +336,48 @@ def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
 # time constants switch on its sign; a fused three-point formula rounds differently and can give -1e-17 instead,
 # which moves f'' by 1e-3 for a while.  So the samples and differences below round as in kernels/inputs.py.
 @jit_inline
-def generate_start(mp, W, dpsi, w, fd, zero):
-    """Sample 0 into the window of every lane, and q of sample 2 (for the second-order start of q_dot)."""
+def sample_rows(mp, W, psi, w, fd, zero):
+    """The harmonic motion at phase ``psi`` for every lane, into rows ``GN_*`` of ``W`` (see :func:`_sample`)."""
     for j in range(BLOCK):
-        i = j
         a, q, s, m, d = _sample(
-            0 * dpsi,
+            psi,
             w,
             fd,
-            mp[MP_CHORD * BLOCK + i],
-            mp[MP_TH0 * BLOCK + i],
-            mp[MP_TH1 * BLOCK + i],
-            mp[MP_PHA * BLOCK + i],
-            mp[MP_M0 * BLOCK + i],
-            mp[MP_M1 * BLOCK + i],
-            mp[MP_PHM * BLOCK + i],
-            mp[MP_SOUND * BLOCK + i],
-            mp[MP_XP * BLOCK + i],
-            mp[MP_U0 * BLOCK + i],
+            mp[MP_CHORD * BLOCK + j],
+            mp[MP_TH0 * BLOCK + j],
+            mp[MP_TH1 * BLOCK + j],
+            mp[MP_PHA * BLOCK + j],
+            mp[MP_M0 * BLOCK + j],
+            mp[MP_M1 * BLOCK + j],
+            mp[MP_PHM * BLOCK + j],
+            mp[MP_SOUND * BLOCK + j],
+            mp[MP_XP * BLOCK + j],
+            mp[MP_U0 * BLOCK + j],
             zero,
         )
+        W[GN_A * BLOCK + j] = a
+        W[GN_Q * BLOCK + j] = q
+        W[GN_S * BLOCK + j] = s
+        W[GN_M * BLOCK + j] = m
+        W[GN_D * BLOCK + j] = d
+
+
+@jit_inline
+def generate_start(mp, W, dpsi, w, fd, zero):
+    """Sample 0 into the window of every lane, and q of sample 2 (for the second-order start of q_dot)."""
+    sample_rows(mp, W, 2 * dpsi, w, fd, zero)
+    for j in range(BLOCK):
+        W[GQ_2 * BLOCK + j] = W[GN_Q * BLOCK + j]
+    sample_rows(mp, W, 0 * dpsi, w, fd, zero)
+    for j in range(BLOCK):
         W[GA_M1 * BLOCK + j] = 0.0
         W[GQ_M2 * BLOCK + j] = 0.0
         W[GQ_M1 * BLOCK + j] = 0.0
-        W[GA_0 * BLOCK + j] = a
-        W[GQ_0 * BLOCK + j] = q
-        W[GS_0 * BLOCK + j] = s
-        W[GM_0 * BLOCK + j] = m
-        W[GD_0 * BLOCK + j] = d
-        _a2, q2, _s2, _m2, _d2 = _sample(
-            2 * dpsi,
-            w,
-            fd,
-            mp[MP_CHORD * BLOCK + i],
-            mp[MP_TH0 * BLOCK + i],
-            mp[MP_TH1 * BLOCK + i],
-            mp[MP_PHA * BLOCK + i],
-            mp[MP_M0 * BLOCK + i],
-            mp[MP_M1 * BLOCK + i],
-            mp[MP_PHM * BLOCK + i],
-            mp[MP_SOUND * BLOCK + i],
-            mp[MP_XP * BLOCK + i],
-            mp[MP_U0 * BLOCK + i],
-            zero,
-        )
-        W[GQ_2 * BLOCK + j] = q2
+        W[GA_0 * BLOCK + j] = W[GN_A * BLOCK + j]
+        W[GQ_0 * BLOCK + j] = W[GN_Q * BLOCK + j]
+        W[GS_0 * BLOCK + j] = W[GN_S * BLOCK + j]
+        W[GM_0 * BLOCK + j] = W[GN_M * BLOCK + j]
+        W[GD_0 * BLOCK + j] = W[GN_D * BLOCK + j]
 
 
 @jit_inline
@@ -392,25 +391,13 @@ def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2
     case = g[G_CASE]
     ca0, ca1, ca2, aden = g[G_A0], g[G_A1], g[G_A2], g[G_ADEN]
     cq0, cq1, cq2, qden = g[G_Q0], g[G_Q1], g[G_Q2], g[G_QDEN]
-    psi_next = (n + 1) * dpsi
+    sample_rows(mp, W, (n + 1) * dpsi, w, fd, zero)  # sample n + 1
     for j in range(BLOCK):
-        i = j
-        ap1, qp1, sp1, mp1, dp1 = _sample(
-            psi_next,
-            w,
-            fd,
-            mp[MP_CHORD * BLOCK + i],
-            mp[MP_TH0 * BLOCK + i],
-            mp[MP_TH1 * BLOCK + i],
-            mp[MP_PHA * BLOCK + i],
-            mp[MP_M0 * BLOCK + i],
-            mp[MP_M1 * BLOCK + i],
-            mp[MP_PHM * BLOCK + i],
-            mp[MP_SOUND * BLOCK + i],
-            mp[MP_XP * BLOCK + i],
-            mp[MP_U0 * BLOCK + i],
-            zero,
-        )
+        ap1 = W[GN_A * BLOCK + j]
+        qp1 = W[GN_Q * BLOCK + j]
+        sp1 = W[GN_S * BLOCK + j]
+        mp1 = W[GN_M * BLOCK + j]
+        dp1 = W[GN_D * BLOCK + j]
         am1 = W[GA_M1 * BLOCK + j]
         a_n = W[GA_0 * BLOCK + j]
         hi = a_n if case == 2.0 else ap1
