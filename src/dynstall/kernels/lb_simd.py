@@ -255,7 +255,7 @@ def grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g):
     """The coefficients of ``numpy.gradient`` at sample ``n`` (as :func:`dynstall.kernels.inputs._gradient`), for
     every lane at once: alpha with edge order 1, q with edge order 2.
 
-    ``g[G_CASE]``: 0 first sample, 1 interior, 2 last.  A non-zero ``*DEN`` means the difference form
+    ``g[G_CASE]``: 0 first sample, 1 interior, 2 last.  A non-zero ``G_ADEN`` (``G_QDEN``) means the difference form
     ``(v_hi - v_lo) / den``; else the three-point form ``c0 v_a + c1 v_b + c2 v_c`` on the case's three samples
     (``n, n+1, 2`` at the start, ``n-1, n, n+1`` inside, ``n-2, n-1, n`` at the end).
     ``dx > 0``: uniform grid (numpy's uniform formulas).  ``t_*``: times of samples n-2 .. n+1 and of sample 2.
@@ -337,7 +337,7 @@ def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
 # which moves f'' by 1e-3 for a while.  So the samples and differences below round as in kernels/inputs.py.
 @jit_inline
 def sample_rows(mp, W, psi, w, fd, zero):
-    """The harmonic motion at phase ``psi`` for every lane, into rows ``GN_*`` of ``W`` (see :func:`_sample`)."""
+    """The harmonic motion at phase ``psi`` for every lane, into the new-sample rows of ``W`` (see ``_sample``)."""
     for j in range(BLOCK):
         a, q, s, m, d = _sample(
             psi,
@@ -382,7 +382,7 @@ def generate_start(mp, W, dpsi, w, fd, zero):
 
 @jit_inline
 def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
-    """The input row of sample ``n`` for every lane (rows ``GU_*`` of ``W``); the window moves on by one sample.
+    """The input row of sample ``n`` for every lane (the input rows of ``W``); the window moves on by one sample.
 
     As :func:`dynstall.kernels.inputs.harmonic_row`: ``alpha_dot`` by ``numpy.gradient`` of alpha (edge order 1;
     analytic for ``SinusoidalPitch``), ``q_dot`` by ``numpy.gradient`` of q (edge order 2).
@@ -434,7 +434,7 @@ def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2
 def lanes_attached(Pb, W, first, dt):
     """First part of one Leishman-Beddoes step for every lane of the block, on the input rows made by
     :func:`generate`: the equations of ``lb_step`` in the same order, up to the angle ``alpha_f`` at which the
-    static ``f`` is read.  Writes its part of the new state and the temporaries ``T_*``."""
+    static ``f`` is read.  Writes its part of the new state and the temporaries for the rest of the step."""
     for j in range(BLOCK):
         alpha = W[GU_A * BLOCK + j]
         adot = W[GU_AD * BLOCK + j]
