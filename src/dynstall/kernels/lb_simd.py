@@ -103,12 +103,16 @@ P_FIELDS = (
     "m", "cn1", "cn2", "eta", "df", "tp", "tf", "tv", "tvl", "st_sh", "x_cp_bar", "a1", "a2", "b1", "b2", "a3",
     "a4", "b3", "b4", "a5", "b5", "k_factor", "feed_limit", "f_mode", "vortex", "tc_mode", "secondary",
     "cc_drop", "moment_ref", "f_off", "f_n", "b_off", "b_x0", "b_inv", "b_n",
+    # reciprocals and constant factors, so that the loop over lanes multiplies where lb_step divides
+    "inv_chord", "inv_tp", "inv_tf", "inv_tv", "inv_tvl", "inv_st", "inv_cna", "inv_s1", "inv_s2", "inv_s3",
+    "inv_s4", "kam_c", "inv_kf", "inv_kb3", "inv_kb4",
 )  # fmt: skip
 (
     P_CHORD, P_CNA, P_A0, P_CD0, P_CM0, P_AL1, P_S1, P_S2, P_AL2, P_S3, P_S4, P_K0, P_K1, P_K2, P_M, P_CN1,
     P_CN2, P_ETA, P_DF, P_TP, P_TF, P_TV, P_TVL, P_ST, P_XCP, P_A1, P_A2, P_B1, P_B2, P_A3, P_A4, P_B3, P_B4,
     P_A5, P_B5, P_KF, P_FEED, P_FMODE, P_VORTEX, P_TC, P_SEC, P_CCDROP, P_MREF, P_FOFF, P_FN, P_BOFF, P_BX0,
-    P_BINV, P_BN,
+    P_BINV, P_BN, P_ICH, P_ITP, P_ITF, P_ITV, P_ITVL, P_IST, P_ICNA, P_IS1, P_IS2, P_IS3, P_IS4, P_KAMC, P_IKF,
+    P_IKB3, P_IKB4,
 ) = range(len(P_FIELDS))  # fmt: skip
 
 # ----------------------------------------------------------------------------- per-lane work rows
@@ -182,6 +186,14 @@ def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         ys = np.asarray(kp.f_value[0], dtype=float)
         idx, x0, inv = _bucket_grid(xs)
         row.update(f_off=f_at, f_n=xs.size, b_off=b_at, b_x0=x0, b_inv=inv, b_n=idx.size)
+        for name in ("tp", "tf", "tv", "tvl", "st_sh", "s1", "s2", "s3", "s4", "k_factor"):
+            key = {"st_sh": "inv_st", "k_factor": "inv_kf"}.get(name, "inv_" + name)
+            row[key] = 1.0 / row[name]
+        row["inv_cna"] = 1.0 / row["cn_alpha"]
+        row["kam_c"] = (row["a3"] * row["b4"] + row["a4"] * row["b3"]) / (row["b3"] * row["b4"])  # K_alphaM (1 - M)
+        row["inv_kb3"] = 1.0 / (row["kam_c"] * row["b3"])
+        row["inv_kb4"] = 1.0 / (row["kam_c"] * row["b4"])
+        row["inv_chord"] = 0.0  # per section, below
         fx.append(xs)
         fy.append(ys)
         bk.append(idx)
@@ -191,6 +203,7 @@ def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     table = np.array(cols, dtype=float).T  # [field, distinct model]
     p = np.ascontiguousarray(table[:, sections.index])
     p[P_CHORD] = sections.chord
+    p[P_ICH] = 1.0 / sections.chord
     return p, np.concatenate(fx), np.concatenate(fy), np.concatenate(bk)
 
 
@@ -203,11 +216,11 @@ def _deficiency(d_prev, dx, decay):
 
 
 @jit_inline
-def _rate_decay(half_ds, tconst):
-    """``dt / T`` of the impulsive lags, as ``lb_step``'s ``_decay`` (a large value for a vanishing constant)."""
-    safe = tconst if tconst > 1e-300 else 1.0
-    r = half_ds / safe
-    return r if tconst > 1e-300 else 1e30
+def _rate_decay(half_ds_over_m, inv_k, k_mach):
+    """``dt / T = half_ds / (K M)`` of the impulsive lags, as ``lb_step``'s ``_decay`` (a large value for a vanishing
+    constant ``K M``), from ``half_ds / M`` and ``1 / K``."""
+    r = half_ds_over_m * inv_k
+    return r if k_mach > 1e-300 else 1e30
 
 
 @jit_inline
@@ -219,10 +232,11 @@ def _wrap(x):
 
 
 @jit_inline
-def _f_exponential(x_abs, a_break, s_lo, s_hi):
-    """LC89 Eq. (21) on one side of alpha0 (``x_abs``: distance from alpha0, ``a_break``: alpha1 - alpha0)."""
+def _f_exponential(x_abs, a_break, inv_lo, inv_hi):
+    """LC89 Eq. (21) on one side of alpha0 (``x_abs``: distance from alpha0, ``a_break``: alpha1 - alpha0;
+    ``inv_*``: the reciprocals of its constants)."""
     below = x_abs <= a_break
-    e = vexp(((x_abs - a_break) / s_lo) if below else ((a_break - x_abs) / s_hi))
+    e = vexp((x_abs - a_break) * (inv_lo if below else -inv_hi))
     return (1.0 - 0.3 * e) if below else (0.04 + 0.66 * e)
 
 
@@ -309,7 +323,8 @@ def grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g):
 
 @jit_inline
 def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
-    """Multipliers on T_f and T_v (spec/MODELS.md §1.7), the rules of ``beddoes_leishman.tc_rules`` as selects."""
+    """Multipliers of dt/T_f and dt/T_v (spec/MODELS.md §1.7): the rules of ``beddoes_leishman.tc_rules`` as selects,
+    returned as the reciprocals of its factors on T_f and T_v."""
     vrtx = (tau > 0.0) & (tau <= tvl)
     past = (tau > tvl) & (tau <= 2.0 * tvl)
     # (A) lb89
@@ -323,11 +338,11 @@ def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
     s3_out = (1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0)
     s3 = (3.0 if tesf else 4.0) if in_tv else s3_out
     s3 = 1.0 if ((not tesf) & q_toward) else s3
-    ff_b = 1.0 / s1
-    fv_b = 1.0 / s3
-    ff = 1.0 if tc == TC_FIXED else (ff_a if tc == TC_LB89 else ff_b)  # tc: the mode as a float
-    fv = 1.0 if tc == TC_FIXED else (fv_a if tc == TC_LB89 else fv_b)
-    return ff, fv
+    # returned as multipliers of the rates dt/T (1/factor: exact for the lb89 factors 0.5, 4 and 1; sigma itself
+    # for the OpenFAST rules, T = T0 / sigma)
+    rf = 1.0 if tc == TC_FIXED else ((1.0 / ff_a) if tc == TC_LB89 else s1)  # tc: the mode as a float
+    rv = 1.0 if tc == TC_FIXED else ((1.0 / fv_a) if tc == TC_LB89 else s3)
+    return rf, rv
 
 
 # ----------------------------------------------------------------------------- the motion generator
@@ -446,7 +461,7 @@ def lanes_attached(Pb, W, first, dt):
 
         chord = Pb[P_CHORD * BLOCK + j]
         c_over_v = chord / speed
-        ds = 2.0 * dt / c_over_v  # semichords travelled, ds = 2 V dt / c
+        ds = 2.0 * dt * speed * Pb[P_ICH * BLOCK + j]  # semichords travelled, ds = 2 V dt / c
         beta2 = 1.0 - mach * mach
         cn_alpha = Pb[P_CNA * BLOCK + j]
         alpha0 = Pb[P_A0 * BLOCK + j]
@@ -475,25 +490,33 @@ def lanes_attached(Pb, W, first, dt):
         beta = math.sqrt(1.0 - mach * mach)
         ab = a1 * b1 + a2 * b2
         kf = Pb[P_KF * BLOCK + j]
-        ka = kf / ((1.0 - mach) + math.pi * beta * mach * mach * ab)
-        kq = kf / ((1.0 - mach) + 2.0 * math.pi * beta * mach * mach * ab)
+        ikf = Pb[P_IKF * BLOCK + j]
+        den_a = (1.0 - mach) + math.pi * beta * mach * mach * ab
+        den_q = (1.0 - mach) + 2.0 * math.pi * beta * mach * mach * ab
+        ka = kf / den_a
+        kq = kf / den_q
         dadot = 0.0 if first else adot - W[S_ADOT * BLOCK + j]
         dqdot = 0.0 if first else qdot - W[S_QDOT * BLOCK + j]
         half_ds = 0.5 * ds
-        da = _deficiency(W[S_DA * BLOCK + j], dadot, _rate_decay(half_ds, ka * mach))
-        dq_ = _deficiency(W[S_DQ * BLOCK + j], dqdot, _rate_decay(half_ds, kq * mach))
+        hm = half_ds / (mach if mach > 0.0 else 1.0)  # half_ds / M (M = 0: the decays below are 1e30)
+        da = _deficiency(W[S_DA * BLOCK + j], dadot, _rate_decay(hm, den_a * ikf, ka * mach))
+        dq_ = _deficiency(W[S_DQ * BLOCK + j], dqdot, _rate_decay(hm, den_q * ikf, kq * mach))
         cni_a = 4.0 * ka * c_over_v * (adot - da)  # Eq. (1.5)
         cni_q = kq * c_over_v * (qdot - dq_)  # Eq. (1.6), plus sign (P1.3)
         cni = cni_a + cni_q
         cnp = cnc + cni  # Eq. (1.7)
 
         # --- attached pitching moment: App6 Eqs. (13)-(22); attached.k_alpha_m, k_q_m
-        kam = (a3 * b4 + a4 * b3) / (b3 * b4 * (1.0 - mach))
-        kqm = 7.0 / (15.0 * (1.0 - mach) + 3.0 * math.pi * beta * mach * mach * a5 * b5)
-        dm3 = _deficiency(W[S_DM3 * BLOCK + j], dadot, _rate_decay(half_ds, b3 * kam * mach))
-        dm4 = _deficiency(W[S_DM4 * BLOCK + j], dadot, _rate_decay(half_ds, b4 * kam * mach))
+        kam_c = Pb[P_KAMC * BLOCK + j]
+        kam = kam_c / (1.0 - mach)
+        den_qm = 15.0 * (1.0 - mach) + 3.0 * math.pi * beta * mach * mach * a5 * b5
+        kqm = 7.0 / den_qm
+        ib3 = (1.0 - mach) * Pb[P_IKB3 * BLOCK + j]  # 1 / (b3 K_alphaM)
+        ib4 = (1.0 - mach) * Pb[P_IKB4 * BLOCK + j]
+        dm3 = _deficiency(W[S_DM3 * BLOCK + j], dadot, _rate_decay(hm, ib3, b3 * kam * mach))
+        dm4 = _deficiency(W[S_DM4 * BLOCK + j], dadot, _rate_decay(hm, ib4, b4 * kam * mach))
         cmi_a = -c_over_v * kam * (a3 * b3 * (adot - dm3) + a4 * b4 * (adot - dm4))  # App6 Eq. (16)
-        dmq = _deficiency(W[S_DMQ * BLOCK + j], dqdot, _rate_decay(half_ds, kqm * mach))
+        dmq = _deficiency(W[S_DMQ * BLOCK + j], dqdot, _rate_decay(hm, den_qm * (1.0 / 7.0), kqm * mach))
         cmi_q = -(7.0 / 12.0) * kqm * c_over_v * (qdot - dmq)  # App6 Eq. (20)
         dq = 0.0 if first else q - W[S_Q * BLOCK + j]
         kq3 = _deficiency(W[S_KQ3 * BLOCK + j], a5 * dq, b5 * beta2 * ds)
@@ -509,15 +532,15 @@ def lanes_attached(Pb, W, first, dt):
         fpp_prev = W[S_FPP * BLOCK + j]
         tesf = fp_prev < fpp_prev
         q_toward = W[S_QDOT * BLOCK + j] * (W[S_A34 * BLOCK + j] - alpha0) < 0.0
-        ff, fv = _tc_factors(tc, tvl, W[S_TAU * BLOCK + j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
-        ff = 1.0 if first else ff
-        fv = 1.0 if first else fv
-        dp = _deficiency(W[S_DP * BLOCK + j], dcnp, ds / Pb[P_TP * BLOCK + j])
+        rf, rv = _tc_factors(tc, tvl, W[S_TAU * BLOCK + j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
+        rf = 1.0 if first else rf
+        rv = 1.0 if first else rv
+        dp = _deficiency(W[S_DP * BLOCK + j], dcnp, ds * Pb[P_ITP * BLOCK + j])
         cn_prime = cnp - dp
         lesf = (Pb[P_VORTEX * BLOCK + j] == 1.0) & ((cn_prime > cn1) | (cn_prime < cn2))
 
         # --- trailing-edge separation: Eqs. (1.9)-(1.10); LC89 Eqs. (21), (24)-(25); App6 Eqs. (26)-(29)
-        alpha_f = cn_prime / cn_alpha + alpha0
+        alpha_f = cn_prime * Pb[P_ICNA * BLOCK + j] + alpha0
 
         W[T_ALPHA_E * BLOCK + j] = alpha_e
         W[T_CNC * BLOCK + j] = cnc
@@ -525,8 +548,8 @@ def lanes_attached(Pb, W, first, dt):
         W[T_CN_PRIME * BLOCK + j] = cn_prime
         W[T_LESF * BLOCK + j] = 1.0 if lesf else 0.0
         W[T_INC * BLOCK + j] = 1.0 if increasing else 0.0
-        W[T_FF * BLOCK + j] = ff
-        W[T_FV * BLOCK + j] = fv
+        W[T_FF * BLOCK + j] = rf
+        W[T_FV * BLOCK + j] = rv
         W[T_DS * BLOCK + j] = ds
         W[T_CM_ATT * BLOCK + j] = cmc_q + cmi_a + cmi_q
         W[T_ALPHA_F * BLOCK + j] = alpha_f
@@ -558,7 +581,8 @@ def lookup(Pb, fx, fy, bk, W):
         n_f = int(Pb[P_FN * BLOCK + j])
         x0 = Pb[P_BX0 * BLOCK + j]
         kb = int((alpha_f - x0) * Pb[P_BINV * BLOCK + j]) if alpha_f > x0 else 0
-        kb = min(kb, int(Pb[P_BN * BLOCK + j]) - 1)
+        nb_last = int(Pb[P_BN * BLOCK + j]) - 1
+        kb = kb if kb < nb_last else nb_last
         k_lo = bk[int(Pb[P_BOFF * BLOCK + j]) + kb]
         k_lo = k_lo - 1 if (fx[off + k_lo] > alpha_f) & (k_lo > 0) else k_lo
         k_lo = k_lo + 1 if (fx[off + k_lo + 1] <= alpha_f) & (k_lo < n_f - 2) else k_lo
@@ -591,19 +615,19 @@ def lanes_separated(Pb, W, first):
         cn_prime = W[T_CN_PRIME * BLOCK + j]
         lesf = W[T_LESF * BLOCK + j] > 0.5
         increasing = W[T_INC * BLOCK + j] > 0.5
-        ff = W[T_FF * BLOCK + j]
-        fv = W[T_FV * BLOCK + j]
+        rf = W[T_FF * BLOCK + j]  # multipliers of dt/T_f and dt/T_v
+        rv = W[T_FV * BLOCK + j]
         ds = W[T_DS * BLOCK + j]
         alpha_f = W[T_ALPHA_F * BLOCK + j]
         f_tab = W[T_F_TABLE * BLOCK + j]
         fp_prev = W[S_FP * BLOCK + j]
         xa = alpha_f - alpha0
-        f_pos = _f_exponential(xa, Pb[P_AL1 * BLOCK + j] - alpha0, Pb[P_S1 * BLOCK + j], Pb[P_S2 * BLOCK + j])
-        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2 * BLOCK + j], Pb[P_S3 * BLOCK + j], Pb[P_S4 * BLOCK + j])
+        f_pos = _f_exponential(xa, Pb[P_AL1 * BLOCK + j] - alpha0, Pb[P_IS1 * BLOCK + j], Pb[P_IS2 * BLOCK + j])
+        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2 * BLOCK + j], Pb[P_IS3 * BLOCK + j], Pb[P_IS4 * BLOCK + j])
         f_exp = f_pos if xa >= 0.0 else f_neg
         fp = f_tab if Pb[P_FMODE * BLOCK + j] == 0.0 else f_exp
         dfp = 0.0 if first else fp - fp_prev
-        dff = _deficiency(W[S_DF * BLOCK + j], dfp, ds / (Pb[P_TF * BLOCK + j] * ff))
+        dff = _deficiency(W[S_DF * BLOCK + j], dfp, ds * Pb[P_ITF * BLOCK + j] * rf)
         fpp = fp - dff
         fpp = 0.0 if fpp < 0.0 else (1.0 if fpp > 1.0 else fpp)  # numerics.clip
         sqf = math.sqrt(fpp)
@@ -613,7 +637,7 @@ def lanes_separated(Pb, W, first):
         # --- vortex clock (semichords), secondary shedding §1.8
         tau_prev = W[S_TAU * BLOCK + j]
         tau_lesf = tau_prev + ds
-        shed = (Pb[P_SEC * BLOCK + j] == 1.0) & (tau_lesf >= tvl + 2.0 * (1.0 - fpp) / Pb[P_ST * BLOCK + j])
+        shed = (Pb[P_SEC * BLOCK + j] == 1.0) & (tau_lesf >= tvl + 2.0 * (1.0 - fpp) * Pb[P_IST * BLOCK + j])
         tau_lesf = 0.0 if shed else tau_lesf
         tau_conv = (tau_prev + ds) if ((tau_prev > 0.0) & (tau_prev <= tvl)) else 0.0
         tau = tau_lesf if lesf else tau_conv
@@ -624,13 +648,13 @@ def lanes_separated(Pb, W, first):
         dcv = 0.0 if first else cv - W[S_CV * BLOCK + j]
         feeding = (tau > 0.0) & (tau <= Pb[P_FEED * BLOCK + j] * tvl)
         feeding = (feeding & increasing) if tc == TC_LB89 else feeding
-        r_v = ds / (Pb[P_TV * BLOCK + j] * fv)
+        r_v = ds * Pb[P_ITV * BLOCK + j] * rv
         h_v = vexp(-0.5 * r_v)
         cnv_prev = W[S_CNV * BLOCK + j]
-        cnv = ((cnv_prev * h_v + dcv) * h_v) if feeding else (cnv_prev * vexp(-r_v))
+        cnv = ((cnv_prev * h_v + dcv) * h_v) if feeding else (cnv_prev * h_v * h_v)  # e^{-r} = (e^{-r/2})^2
 
         # --- vortex centre of pressure and moment: Eqs. (1.16)-(1.17); App6 Eq. (39)
-        ratio = tau / tvl
+        ratio = tau * Pb[P_ITVL * BLOCK + j]
         _s, cos_v = vsincos(math.pi * (ratio if ratio < 1.0 else 1.0))
         cpv = (Pb[P_XCP * BLOCK + j] * (1.0 - cos_v)) if tau > 0.0 else W[S_CPV * BLOCK + j]
         cmv = -cpv * cnv
