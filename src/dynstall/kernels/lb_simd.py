@@ -710,7 +710,7 @@ def lanes_separated(Pb, W, first):
 # ----------------------------------------------------------------------------- the block and the batch
 @njit_simd
 def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start, every, x_out, out, zero):
-    """Sections ``lo .. hi-1`` over all samples, as one block of lanes (see the module docstring)."""
+    """Sections ``lo`` to ``hi - 1`` over all samples, as one block of lanes (see the module docstring)."""
     nb = hi - lo
     # The block's own arrays have rows of BLOCK lanes and the loops over lanes always run BLOCK times (lanes past
     # the last section repeat the block's first section and are not kept): with the row length and the trip count
