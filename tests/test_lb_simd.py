@@ -141,7 +141,8 @@ def test_simd_equals_generated_kernel_for_every_option(polar, option):
 
 
 def test_per_section_parameters_polars_and_pitch_motion(polar):
-    """SinusoidalPitch (analytic alpha_dot, constant speed, pitch axis) with other parameters and polars per section."""
+    """SinusoidalPitch (analytic alpha_dot, constant speed, pitch axis) with other parameters, options and polars per
+    section in one block."""
     other = synthetic_polar(stall_deg=13.0, slope=6.2)[0]
     n = 5
     motions = [pitch(pitch_axis=x) for x in (0.25, 0.0, 0.4, 0.25, 0.5)]
@@ -150,7 +151,12 @@ def test_per_section_parameters_polars_and_pitch_motion(polar):
         [polar, other, polar, other, polar],
         n=n,
         chord=[0.61, 0.5, 0.61, 0.7, 0.61],
-        parameters={"tf": [3.0, 2.5, 3.5, 3.0, 4.0], "time_constants": "lb89"},
+        parameters={
+            "tf": [3.0, 2.5, 3.5, 3.0, 4.0],
+            "time_constants": "lb89",
+            "m": [2.0, 2.5, 2.0, 1.5, 2.0],  # lanes of one block with and without the f''^m loop
+            "f_mode": ["table", "exponential", "table", "table", "exponential"],
+        },
         mach=0.301,
     )
     a, b = both(s, motions, keep_every=3, last=200)

@@ -124,12 +124,13 @@ _W0 = N_STATES
 (GA_M1, GA_0, GQ_M2, GQ_M1, GQ_0, GS_0, GM_0, GD_0, GQ_2) = range(_W0, _W0 + 9)
 (GU_A, GU_AD, GU_Q, GU_QD, GU_S, GU_M) = range(_W0 + 9, _W0 + 15)
 # a new sample (alpha, q, speed, Mach, analytic alpha_dot)
-(GN_A, GN_Q, GN_S, GN_M, GN_D) = range(_W0 + 27, _W0 + 32)
+(GN_A, GN_Q, GN_S, GN_M, GN_D) = range(_W0 + 29, _W0 + 34)
 # temporaries passed between the parts of a step
-(T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_FF, T_FV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE) = range(
-    _W0 + 15, _W0 + 27
+(T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_FF, T_FV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE, T_F_EXP) = range(
+    _W0 + 15, _W0 + 28
 )
-W_Y = _W0 + 32  # outputs: the 14 columns of lb_step's row, then the input angle
+T_CN_REF = _W0 + 28
+W_Y = _W0 + 34  # outputs: the 14 columns of lb_step's row, then the input angle
 N_Y = 15
 N_WORK = W_Y + N_Y
 
@@ -429,7 +430,8 @@ def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2
         qdot_3 = xmul(cq0, va, zero) + xmul(cq1, vb, zero) + xmul(cq2, vc, zero)
         qdot_diff = (qp1 - qm1) / qden
         W[GU_A * BLOCK + j] = a_n
-        W[GU_AD * BLOCK + j] = adot_fd if fd else W[GD_0 * BLOCK + j]
+        adot_an = W[GD_0 * BLOCK + j]
+        W[GU_AD * BLOCK + j] = adot_fd if fd else adot_an
         W[GU_Q * BLOCK + j] = q
         W[GU_QD * BLOCK + j] = qdot_diff if qden != 0.0 else qdot_3
         W[GU_S * BLOCK + j] = W[GS_0 * BLOCK + j]
@@ -598,6 +600,34 @@ def lookup(Pb, fx, fy, bk, W):
 
 
 @jit_inline
+def f_exponential_rows(Pb, W):
+    """The exponential fit of the static ``f`` (LC89 Eq. 21, ``f_mode = "exponential"``) at ``alpha_f`` for every
+    lane; run only for blocks with such a section (two ``exp`` that the table sections need not pay)."""
+    for j in range(BLOCK):
+        alpha0 = Pb[P_A0 * BLOCK + j]
+        xa = W[T_ALPHA_F * BLOCK + j] - alpha0
+        f_pos = _f_exponential(xa, Pb[P_AL1 * BLOCK + j] - alpha0, Pb[P_IS1 * BLOCK + j], Pb[P_IS2 * BLOCK + j])
+        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2 * BLOCK + j], Pb[P_IS3 * BLOCK + j], Pb[P_IS4 * BLOCK + j])
+        W[T_F_EXP * BLOCK + j] = f_pos if xa >= 0.0 else f_neg
+
+
+@jit_inline
+def moment_pow_rows(Pb, W):
+    """The pitching moment again with ``f''^m`` for the lanes whose ``m`` is not 2 (LC89 Eq. 22; ``lanes_separated``
+    uses ``f''^2``); run only for blocks with such a section."""
+    for j in range(BLOCK):
+        m = Pb[P_M * BLOCK + j]
+        fpp = W[(W_Y + Y_F) * BLOCK + j]
+        fm = vexp(m * vlog(fpp))  # f''^m
+        s_m, _c = vsincos(math.pi * fm)
+        xcp = Pb[P_K0 * BLOCK + j] + Pb[P_K1 * BLOCK + j] * (1.0 - fpp) + Pb[P_K2 * BLOCK + j] * s_m
+        cmf = xcp * W[T_CN_REF * BLOCK + j] + Pb[P_CM0 * BLOCK + j]
+        cm = cmf + W[(W_Y + Y_CMV) * BLOCK + j] + W[T_CM_ATT * BLOCK + j]
+        cm_2 = W[(W_Y + Y_CM) * BLOCK + j]
+        W[(W_Y + Y_CM) * BLOCK + j] = cm if m != 2.0 else cm_2
+
+
+@jit_inline
 def lanes_separated(Pb, W, first):
     """Second part of the step for every lane of the block: separation point, vortex, chord force, moment and the
     outputs (``lb_step`` from Eq. 1.9 on)."""
@@ -618,13 +648,9 @@ def lanes_separated(Pb, W, first):
         rf = W[T_FF * BLOCK + j]  # multipliers of dt/T_f and dt/T_v
         rv = W[T_FV * BLOCK + j]
         ds = W[T_DS * BLOCK + j]
-        alpha_f = W[T_ALPHA_F * BLOCK + j]
         f_tab = W[T_F_TABLE * BLOCK + j]
         fp_prev = W[S_FP * BLOCK + j]
-        xa = alpha_f - alpha0
-        f_pos = _f_exponential(xa, Pb[P_AL1 * BLOCK + j] - alpha0, Pb[P_IS1 * BLOCK + j], Pb[P_IS2 * BLOCK + j])
-        f_neg = _f_exponential(-xa, alpha0 - Pb[P_AL2 * BLOCK + j], Pb[P_IS3 * BLOCK + j], Pb[P_IS4 * BLOCK + j])
-        f_exp = f_pos if xa >= 0.0 else f_neg
+        f_exp = W[T_F_EXP * BLOCK + j]  # loaded before the select: a load inside it stops the vectoriser
         fp = f_tab if Pb[P_FMODE * BLOCK + j] == 0.0 else f_exp
         dfp = 0.0 if first else fp - fp_prev
         dff = _deficiency(W[S_DF * BLOCK + j], dfp, ds * Pb[P_ITF * BLOCK + j] * rf)
@@ -656,7 +682,8 @@ def lanes_separated(Pb, W, first):
         # --- vortex centre of pressure and moment: Eqs. (1.16)-(1.17); App6 Eq. (39)
         ratio = tau * Pb[P_ITVL * BLOCK + j]
         _s, cos_v = vsincos(math.pi * (ratio if ratio < 1.0 else 1.0))
-        cpv = (Pb[P_XCP * BLOCK + j] * (1.0 - cos_v)) if tau > 0.0 else W[S_CPV * BLOCK + j]
+        cpv_prev = W[S_CPV * BLOCK + j]
+        cpv = (Pb[P_XCP * BLOCK + j] * (1.0 - cos_v)) if tau > 0.0 else cpv_prev
         cmv = -cpv * cnv
 
         # --- chord force: Eq. (1.12) (App6 Eqs. 12, 31), post-stall drop §1.6
@@ -672,8 +699,7 @@ def lanes_separated(Pb, W, first):
 
         # --- pitching moment: Eq. (1.13) (LC89 Eqs. 22, 28; App6 Eqs. 32-33, 44)
         cn_ref = (cn_alpha * kn * (alpha_e - alpha0)) if Pb[P_MREF * BLOCK + j] == 0.0 else cnc
-        m = Pb[P_M * BLOCK + j]
-        fm = (fpp * fpp) if m == 2.0 else vexp(m * log_f)  # f''^m
+        fm = fpp * fpp  # f''^m for m = 2; moment_pow_rows redoes the moment of the lanes with another m
         s_m, _c = vsincos(math.pi * fm)
         xcp = Pb[P_K0 * BLOCK + j] + Pb[P_K1 * BLOCK + j] * (1.0 - fpp) + Pb[P_K2 * BLOCK + j] * s_m
         cmf = xcp * cn_ref + Pb[P_CM0 * BLOCK + j]
@@ -687,6 +713,7 @@ def lanes_separated(Pb, W, first):
         W[(W_Y + Y_CL) * BLOCK + j] = cn * ca + cc * sa
         W[(W_Y + Y_CD) * BLOCK + j] = cn * sa - cc * ca + Pb[P_CD0 * BLOCK + j]
         W[(W_Y + Y_CM) * BLOCK + j] = cm
+        W[T_CN_REF * BLOCK + j] = cn_ref
         W[(W_Y + Y_F) * BLOCK + j] = fpp
         W[(W_Y + Y_ALPHA_E) * BLOCK + j] = alpha_e
         W[(W_Y + Y_CN_PRIME) * BLOCK + j] = cn_prime
@@ -725,6 +752,11 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
         for r in range(mp.shape[0]):
             mpb[r * BLOCK + j] = mp[r, src]
     g = np.zeros(G_SIZE)
+    any_f_exp = False  # work that only some sections need runs in its own loop, for the blocks that have them
+    any_m_pow = False
+    for j in range(BLOCK):
+        any_f_exp = any_f_exp or pb[P_FMODE * BLOCK + j] != 0.0
+        any_m_pow = any_m_pow or pb[P_M * BLOCK + j] != 2.0
     generate_start(mpb, W, dpsi, w, fd, zero)
     t_2 = (2 * dpsi) / w
     t_m2 = 0.0
@@ -739,7 +771,11 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
         first = n == 0
         lanes_attached(pb, W, first, dt)
         lookup(pb, fx, fy, bk, W)
+        if any_f_exp:
+            f_exponential_rows(pb, W)
         lanes_separated(pb, W, first)
+        if any_m_pow:
+            moment_pow_rows(pb, W)
         if countdown == 0:
             for c in range(cols.shape[0]):
                 row = W_Y + 14 if cols[c] < 0 else W_Y + cols[c]
