@@ -3,11 +3,16 @@
 The generated batch kernels (:mod:`dynstall.kernels.codegen`) run the model's own readable step
 (:func:`dynstall.models.beddoes_leishman.lb_step`) one section at a time: every ``exp``, ``sin`` and branch acts on
 one value.  This module is the same model written for SIMD lanes: a block of sections advances one time step
-together, with the state of each section in one column of a ``[state, lane]`` array, so that the loop over
-lanes has no calls and no branches and LLVM vectorises it (4 sections per AVX2 instruction).  To get there:
+together, with the state of each section in one column of a ``[row, lane]`` work array (flat, rows of
+:data:`BLOCK` lanes), so that the loops over lanes have no calls and no branches and LLVM vectorises them (4
+sections per AVX2 instruction).  To get there:
 
 * ``exp``, ``log``, ``sin``/``cos`` are the branch-free functions of :mod:`dynstall.kernels.vmath`;
-* every ``if`` of the step is computed both ways and selected (``a if c else b`` on values already computed);
+* every ``if`` of the step is computed both ways and selected (``a if c else b`` on values already loaded or
+  computed), except two pieces that only some sections need (the exponential ``f`` fit and ``f''^m`` for
+  ``m != 2``): they run in their own loops, for the blocks that have such a section;
+* a step is three loops over lanes (inputs, attached flow, separated flow) and a scalar one for the table look-up,
+  which LLVM cannot vectorise (its loads are at computed indices);
 * the static ``f`` table is read without a binary search: a uniform bucket grid (half the smallest knot spacing)
   gives the knot interval directly, then one comparison either way corrects for rounding (the same interval,
   hence the same interpolated value, as :func:`dynstall.numerics.interp`);
@@ -24,8 +29,8 @@ the outputs by at most 1.5e-14 (``benchmarks/rounding_sensitivity.py``).
 Scope: what :func:`eligible` accepts -- ``beddoes-leishman`` with one polar per section (no Mach family),
 ``cm_mode = "fit"``, runs over :class:`~dynstall.motion.HarmonicMotion` or :class:`~dynstall.motion.SinusoidalPitch`
 (no plunge) sharing one time grid (frequency and steps per cycle); every other option of the model may differ per
-section.  :meth:`dynstall.kernels.Sections.run_motions` uses it for those runs (``engine="auto"``) and the
-generated kernel otherwise.
+section.  :meth:`dynstall.kernels.Sections.run_motions` uses it for those runs and the generated kernel
+otherwise (``kernel="auto"``, from :data:`dynstall.kernels.batch.SIMD_MIN_SECTIONS` sections).
 """
 
 from __future__ import annotations
@@ -69,6 +74,7 @@ from ..models.beddoes_leishman import (
     Y_CNV,
     Y_F_PRIME,
     Y_TAU,
+    LBKernel,
 )
 from ..motion import DEG
 from ..numerics import jit_inline
@@ -114,6 +120,10 @@ P_FIELDS = (
     P_BINV, P_BN, P_ICH, P_ITP, P_ITF, P_ITV, P_ITVL, P_IST, P_ICNA, P_IS1, P_IS2, P_IS3, P_IS4, P_KAMC, P_IKF,
     P_IKB3, P_IKB4,
 ) = range(len(P_FIELDS))  # fmt: skip
+
+#: the leading fields of P_FIELDS taken from the kernel tuple as they are
+_N_KP = P_FIELDS.index("f_off")
+assert all(name in LBKernel._fields for name in P_FIELDS[:_N_KP])
 
 # ----------------------------------------------------------------------------- per-lane work rows
 # rows 0 .. N_STATES-1: the model state, same slots as lb_step's (S_X1 ...); then the generator window and the
@@ -180,7 +190,7 @@ def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     for m in sections.models:
         kp = m.kp
         row = {}
-        for name in P_FIELDS[:43]:
+        for name in P_FIELDS[:_N_KP]:
             v = getattr(kp, name)
             row[name] = float(v[0]) if isinstance(v, np.ndarray) else float(v)
         xs = np.asarray(kp.f_alpha, dtype=float)
@@ -192,8 +202,9 @@ def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
             row[key] = 1.0 / row[name]
         row["inv_cna"] = 1.0 / row["cn_alpha"]
         row["kam_c"] = (row["a3"] * row["b4"] + row["a4"] * row["b3"]) / (row["b3"] * row["b4"])  # K_alphaM (1 - M)
-        row["inv_kb3"] = 1.0 / (row["kam_c"] * row["b3"])
-        row["inv_kb4"] = 1.0 / (row["kam_c"] * row["b4"])
+        with np.errstate(divide="ignore"):  # K_alphaM = 0 (A3 b4 + A4 b3 = 0): those decays are 1e30, as in lb_step
+            row["inv_kb3"] = float(np.float64(1.0) / (row["kam_c"] * row["b3"]))
+            row["inv_kb4"] = float(np.float64(1.0) / (row["kam_c"] * row["b4"]))
         row["inv_chord"] = 0.0  # per section, below
         fx.append(xs)
         fy.append(ys)
