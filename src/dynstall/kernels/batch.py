@@ -269,11 +269,8 @@ class Sections:
         if used == "simd":
             from . import lb_simd
 
-            threads = 1 if (parallel is False or self.n == 1) else None
-            with _numba_threads(threads):
-                import numba
-
-                lb_simd.run_motions(self, mp, n_samples, cols, start, every, out, x_out, numba.get_num_threads())
+            with _numba_threads(1 if (parallel is False or self.n == 1) else None):
+                lb_simd.run_motions(self, mp, n_samples, cols, start, every, out, x_out)
         else:
             self.call(
                 parallel, MODE_HARMONIC, mp=mp, n_samples=n_samples, cols=cols, start=start, every=every, x=x_out,

@@ -804,7 +804,7 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
 
 @njit_simd_par
 def run(P, mp, fx, fy, bk, n_samples, dpsi, w, fd, dx, cols, start, every, size, x_out, out, zero):
-    """All sections, in blocks of ``size`` lanes spread over numba's threads."""
+    """All sections, in blocks of ``size`` (= :data:`BLOCK`) sections spread over numba's threads."""
     n = P.shape[1]
     n_blocks = (n + size - 1) // size
     for b in prange(n_blocks):
@@ -813,13 +813,7 @@ def run(P, mp, fx, fy, bk, n_samples, dpsi, w, fd, dx, cols, start, every, size,
         run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start, every, x_out, out, zero)
 
 
-def block_size(n: int, threads: int) -> int:
-    """Lanes per block: at most :data:`BLOCK`, and enough blocks to keep every thread busy (a multiple of 4)."""
-    per = -(-n // max(1, threads))
-    return int(max(4, min(BLOCK, 4 * -(-per // 4))))
-
-
-def run_motions(sections, mp: np.ndarray, n_samples: int, cols, start: int, every: int, out, x_out, threads: int):
+def run_motions(sections, mp: np.ndarray, n_samples: int, cols, start: int, every: int, out, x_out):
     """Run the vectorised kernel for :meth:`dynstall.kernels.Sections.run_motions` (inputs already checked)."""
     if sections._simd_pack is None:
         sections._simd_pack = pack(sections)
@@ -830,5 +824,5 @@ def run_motions(sections, mp: np.ndarray, n_samples: int, cols, start: int, ever
     dx = dpsi / w if mp[0, MP_UNIFORM] != 0.0 else 0.0
     run(
         p, mpt, fx, fy, bk, int(n_samples), dpsi, w, bool(mp[0, MP_FD] != 0.0), dx, np.asarray(cols, dtype=np.int64),
-        int(start), int(every), block_size(sections.n, threads), x_out, out, 0,
+        int(start), int(every), BLOCK, x_out, out, 0,
     )  # fmt: skip
