@@ -141,43 +141,68 @@ def _advance(mp, g, m, n_samples, tmp):
 
 
 @njit_inline
+def gradient_coefficients(n, n_samples, edge_order, dx, t_m2, t_m1, t_0, t_p1, t_2):
+    """``numpy.gradient``'s formula at sample ``n`` as ``(c0, c1, c2, den)``.
+
+    ``den != 0``: the difference form ``(v_hi - v_lo) / den`` (``v[1] - v[0]`` at the start, ``v[n] - v[n-1]`` at
+    the end, ``v[n+1] - v[n-1]`` inside); else the three-point form ``c0 v_a + c1 v_b + c2 v_c`` on samples
+    ``0, 1, 2`` at the start, ``n-2, n-1, n`` at the end, ``n-1, n, n+1`` inside.  ``dx > 0``: the grid is uniform
+    with that spacing (numpy's uniform formulas); ``t_*``: the times of samples n-2 .. n+1 and of sample 2.
+    Shared by :func:`_gradient` and the vectorised kernel (:mod:`dynstall.kernels.lb_simd`), which apply it with
+    the same operations, so that a rate is the same number in both (its sign switches the models' time constants).
+    """
+    if n == 0:
+        if edge_order == 1:
+            return 0.0, 0.0, 0.0, (dx if dx > 0.0 else t_p1 - t_0)
+        if dx > 0.0:
+            return -1.5 / dx, 2.0 / dx, -0.5 / dx, 0.0
+        dx1 = t_p1 - t_0
+        dx2 = t_2 - t_p1
+        a = -(2.0 * dx1 + dx2) / (dx1 * (dx1 + dx2))
+        b = (dx1 + dx2) / (dx1 * dx2)
+        c = -dx1 / (dx2 * (dx1 + dx2))
+        return a, b, c, 0.0
+    if n == n_samples - 1:
+        if edge_order == 1:
+            return 0.0, 0.0, 0.0, (dx if dx > 0.0 else t_0 - t_m1)
+        if dx > 0.0:
+            return 0.5 / dx, -2.0 / dx, 1.5 / dx, 0.0
+        dx1 = t_m1 - t_m2
+        dx2 = t_0 - t_m1
+        a = dx2 / (dx1 * (dx1 + dx2))
+        b = -(dx2 + dx1) / (dx1 * dx2)
+        c = (2.0 * dx2 + dx1) / (dx2 * (dx1 + dx2))
+        return a, b, c, 0.0
+    if dx > 0.0:
+        return 0.0, 0.0, 0.0, 2.0 * dx
+    dx1 = t_0 - t_m1
+    dx2 = t_p1 - t_0
+    a = -dx2 / (dx1 * (dx1 + dx2))
+    b = (dx2 - dx1) / (dx1 * dx2)
+    c = dx1 / (dx2 * (dx1 + dx2))
+    return a, b, c, 0.0
+
+
+@njit_inline
 def _gradient(g, k, n, n_samples, edge_order, dx, f2):
     """``numpy.gradient`` at sample ``n`` of the window ``g[k:k+4]`` (slots n-2 .. n+1; times in ``g[G_T:]``).
 
     ``dx`` > 0: the grid is uniform with that spacing (numpy's uniform formulas); else the non-uniform ones.
-    ``f2`` is sample 2 (needed at ``n = 0`` for ``edge_order = 2``).
+    ``f2`` is sample 2 and its time (needed at ``n = 0`` for ``edge_order = 2``).
     """
     gt = G_T
+    c0, c1, c2, den = gradient_coefficients(n, n_samples, edge_order, dx, g[gt], g[gt + 1], g[gt + 2], g[gt + 3], f2[1])
     if n == 0:
-        if edge_order == 1:
-            return (g[k + 3] - g[k + 2]) / (dx if dx > 0.0 else g[gt + 3] - g[gt + 2])
-        if dx > 0.0:
-            return -1.5 / dx * g[k + 2] + 2.0 / dx * g[k + 3] + -0.5 / dx * f2[0]
-        dx1 = g[gt + 3] - g[gt + 2]
-        dx2 = f2[1] - g[gt + 3]
-        a = -(2.0 * dx1 + dx2) / (dx1 * (dx1 + dx2))
-        b = (dx1 + dx2) / (dx1 * dx2)
-        c = -dx1 / (dx2 * (dx1 + dx2))
-        return a * g[k + 2] + b * g[k + 3] + c * f2[0]
+        if den != 0.0:
+            return (g[k + 3] - g[k + 2]) / den
+        return c0 * g[k + 2] + c1 * g[k + 3] + c2 * f2[0]
     if n == n_samples - 1:
-        if edge_order == 1:
-            return (g[k + 2] - g[k + 1]) / (dx if dx > 0.0 else g[gt + 2] - g[gt + 1])
-        if dx > 0.0:
-            return 0.5 / dx * g[k] + -2.0 / dx * g[k + 1] + 1.5 / dx * g[k + 2]
-        dx1 = g[gt + 1] - g[gt]
-        dx2 = g[gt + 2] - g[gt + 1]
-        a = dx2 / (dx1 * (dx1 + dx2))
-        b = -(dx2 + dx1) / (dx1 * dx2)
-        c = (2.0 * dx2 + dx1) / (dx2 * (dx1 + dx2))
-        return a * g[k] + b * g[k + 1] + c * g[k + 2]
-    if dx > 0.0:
-        return (g[k + 3] - g[k + 1]) / (2.0 * dx)
-    dx1 = g[gt + 2] - g[gt + 1]
-    dx2 = g[gt + 3] - g[gt + 2]
-    a = -dx2 / (dx1 * (dx1 + dx2))
-    b = (dx2 - dx1) / (dx1 * dx2)
-    c = dx1 / (dx2 * (dx1 + dx2))
-    return a * g[k + 1] + b * g[k + 2] + c * g[k + 3]
+        if den != 0.0:
+            return (g[k + 2] - g[k + 1]) / den
+        return c0 * g[k] + c1 * g[k + 1] + c2 * g[k + 2]
+    if den != 0.0:
+        return (g[k + 3] - g[k + 1]) / den
+    return c0 * g[k + 1] + c1 * g[k + 2] + c2 * g[k + 3]
 
 
 @njit_seq

@@ -64,7 +64,6 @@ from ..models.beddoes_leishman import (
     S_TAU,
     S_X1,
     S_X2,
-    TC_FIXED,
     TC_LB89,
     Y_ALPHA_E,
     Y_CMV,
@@ -75,6 +74,7 @@ from ..models.beddoes_leishman import (
     Y_F_PRIME,
     Y_TAU,
     LBKernel,
+    tc_rate_factors,
 )
 from ..motion import DEG
 from ..numerics import jit_inline
@@ -95,6 +95,7 @@ from .inputs import (
     MP_U0,
     MP_UNIFORM,
     MP_XP,
+    gradient_coefficients,
 )
 from .vmath import vexp, vlog, vsincos, xmul
 
@@ -136,7 +137,7 @@ _W0 = N_STATES
 # a new sample (alpha, q, speed, Mach, analytic alpha_dot)
 (GN_A, GN_Q, GN_S, GN_M, GN_D) = range(_W0 + 29, _W0 + 34)
 # temporaries passed between the parts of a step
-(T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_FF, T_FV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE, T_F_EXP) = range(
+(T_ALPHA_E, T_CNC, T_CNI, T_CN_PRIME, T_LESF, T_INC, T_RF, T_RV, T_DS, T_CM_ATT, T_ALPHA_F, T_F_TABLE, T_F_EXP) = range(
     _W0 + 15, _W0 + 28
 )
 T_CN_REF = _W0 + 28
@@ -205,7 +206,7 @@ def pack(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         with np.errstate(divide="ignore"):  # K_alphaM = 0 (A3 b4 + A4 b3 = 0): those decays are 1e30, as in lb_step
             row["inv_kb3"] = float(np.float64(1.0) / (row["kam_c"] * row["b3"]))
             row["inv_kb4"] = float(np.float64(1.0) / (row["kam_c"] * row["b4"]))
-        row["inv_chord"] = 0.0  # per section, below
+        row["inv_chord"] = 0.0  # the section's own chord, set below (sections of one model may differ in chord)
         fx.append(xs)
         fy.append(ys)
         bk.append(idx)
@@ -271,92 +272,6 @@ def _sample(psi, w, fd, c, th0, th1, pha, m0, m1, phm, sound, xp, u0, z):
     return alpha, q, speed, mach, theta_dot + theta_ddot * c * arm / speed
 
 
-#: entries of the shared difference coefficients (one set per step, see :func:`grad_coefficients`)
-(G_CASE, G_A0, G_A1, G_A2, G_ADEN, G_Q0, G_Q1, G_Q2, G_QDEN) = range(9)
-G_SIZE = 9
-
-
-@jit_inline
-def grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g):
-    """The coefficients of ``numpy.gradient`` at sample ``n`` (as :func:`dynstall.kernels.inputs._gradient`), for
-    every lane at once: alpha with edge order 1, q with edge order 2.
-
-    ``g[G_CASE]``: 0 first sample, 1 interior, 2 last.  A non-zero ``G_ADEN`` (``G_QDEN``) means the difference form
-    ``(v_hi - v_lo) / den``; else the three-point form ``c0 v_a + c1 v_b + c2 v_c`` on the case's three samples
-    (``n, n+1, 2`` at the start, ``n-1, n, n+1`` inside, ``n-2, n-1, n`` at the end).
-    ``dx > 0``: uniform grid (numpy's uniform formulas).  ``t_*``: times of samples n-2 .. n+1 and of sample 2.
-    """
-    for k in range(G_SIZE):
-        g[k] = 0.0
-    if n == 0:
-        g[G_CASE] = 0.0
-        g[G_ADEN] = dx if dx > 0.0 else t_p1 - t_0
-        if dx > 0.0:
-            g[G_Q0] = -1.5 / dx
-            g[G_Q1] = 2.0 / dx
-            g[G_Q2] = -0.5 / dx
-        else:
-            dx1 = t_p1 - t_0
-            dx2 = t_2 - t_p1
-            g[G_Q0] = -(2.0 * dx1 + dx2) / (dx1 * (dx1 + dx2))
-            g[G_Q1] = (dx1 + dx2) / (dx1 * dx2)
-            g[G_Q2] = -dx1 / (dx2 * (dx1 + dx2))
-    elif n == n_samples - 1:
-        g[G_CASE] = 2.0
-        g[G_ADEN] = dx if dx > 0.0 else t_0 - t_m1
-        if dx > 0.0:
-            g[G_Q0] = 0.5 / dx
-            g[G_Q1] = -2.0 / dx
-            g[G_Q2] = 1.5 / dx
-        else:
-            dx1 = t_m1 - t_m2
-            dx2 = t_0 - t_m1
-            g[G_Q0] = dx2 / (dx1 * (dx1 + dx2))
-            g[G_Q1] = -(dx2 + dx1) / (dx1 * dx2)
-            g[G_Q2] = (2.0 * dx2 + dx1) / (dx2 * (dx1 + dx2))
-    else:
-        g[G_CASE] = 1.0
-        if dx > 0.0:
-            g[G_ADEN] = 2.0 * dx
-            g[G_QDEN] = 2.0 * dx
-        else:
-            dx1 = t_0 - t_m1
-            dx2 = t_p1 - t_0
-            a = -dx2 / (dx1 * (dx1 + dx2))
-            b = (dx2 - dx1) / (dx1 * dx2)
-            c = dx1 / (dx2 * (dx1 + dx2))
-            g[G_A0] = a
-            g[G_A1] = b
-            g[G_A2] = c
-            g[G_Q0] = a
-            g[G_Q1] = b
-            g[G_Q2] = c
-
-
-@jit_inline
-def _tc_factors(tc, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
-    """Multipliers of dt/T_f and dt/T_v (spec/MODELS.md §1.7): the rules of ``beddoes_leishman.tc_rules`` as selects,
-    returned as the reciprocals of its factors on T_f and T_v."""
-    vrtx = (tau > 0.0) & (tau <= tvl)
-    past = (tau > tvl) & (tau <= 2.0 * tvl)
-    # (A) lb89
-    ff_a = 0.5 if vrtx else (4.0 if past else (0.5 if ((not increasing) & (not lesf)) else 1.0))
-    fv_a = 1.0 if (increasing & vrtx) else 0.5
-    # (B) OpenFAST UAMod 3 sigma1 (on T_f) and sigma3 (on T_v)
-    s1_sep = 2.0 if (not increasing) else (1.0 if (not lesf) else (2.0 if fpp <= 0.7 else 1.75))
-    s1_att = 0.75 if increasing else (0.25 if vrtx else (0.5 if (not lesf) else 1.0))
-    s1 = s1_sep if tesf else s1_att
-    in_tv = (tau >= tvl) & (tau <= 2.0 * tvl)
-    s3_out = (1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0)
-    s3 = (3.0 if tesf else 4.0) if in_tv else s3_out
-    s3 = 1.0 if ((not tesf) & q_toward) else s3
-    # returned as multipliers of the rates dt/T (1/factor: exact for the lb89 factors 0.5, 4 and 1; sigma itself
-    # for the OpenFAST rules, T = T0 / sigma)
-    rf = 1.0 if tc == TC_FIXED else ((1.0 / ff_a) if tc == TC_LB89 else s1)  # tc: the mode as a float
-    rv = 1.0 if tc == TC_FIXED else ((1.0 / fv_a) if tc == TC_LB89 else s3)
-    return rf, rv
-
-
 # ----------------------------------------------------------------------------- the motion generator
 # Products that feed a sum go through xmul (never fused into a multiply-add): at a turning point of the motion the
 # finite-difference rate is zero exactly in the generated kernel (equal samples either side), and the model's
@@ -408,16 +323,16 @@ def generate_start(mp, W, dpsi, w, fd, zero):
 
 
 @jit_inline
-def generate(mp, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
+def generate(mp, W, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero):
     """The input row of sample ``n`` for every lane (the input rows of ``W``); the window moves on by one sample.
 
     As :func:`dynstall.kernels.inputs.harmonic_row`: ``alpha_dot`` by ``numpy.gradient`` of alpha (edge order 1;
     analytic for ``SinusoidalPitch``), ``q_dot`` by ``numpy.gradient`` of q (edge order 2).
     """
-    grad_coefficients(n, n_samples, dx, t_m2, t_m1, t_0, t_p1, t_2, g)
-    case = g[G_CASE]
-    ca0, ca1, ca2, aden = g[G_A0], g[G_A1], g[G_A2], g[G_ADEN]
-    cq0, cq1, cq2, qden = g[G_Q0], g[G_Q1], g[G_Q2], g[G_QDEN]
+    # the same coefficients, and below the same operations, as kernels/inputs.py (_gradient)
+    ca0, ca1, ca2, aden = gradient_coefficients(n, n_samples, 1, dx, t_m2, t_m1, t_0, t_p1, t_2)
+    cq0, cq1, cq2, qden = gradient_coefficients(n, n_samples, 2, dx, t_m2, t_m1, t_0, t_p1, t_2)
+    case = 0.0 if n == 0 else (2.0 if n == n_samples - 1 else 1.0)  # first sample, last, interior
     sample_rows(mp, W, (n + 1) * dpsi, w, fd, zero)  # sample n + 1
     for j in range(BLOCK):
         ap1 = W[GN_A * BLOCK + j]
@@ -545,7 +460,7 @@ def lanes_attached(Pb, W, first, dt):
         fpp_prev = W[S_FPP * BLOCK + j]
         tesf = fp_prev < fpp_prev
         q_toward = W[S_QDOT * BLOCK + j] * (W[S_A34 * BLOCK + j] - alpha0) < 0.0
-        rf, rv = _tc_factors(tc, tvl, W[S_TAU * BLOCK + j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
+        rf, rv = tc_rate_factors(tc, tvl, W[S_TAU * BLOCK + j], lesf_prev, increasing, tesf, fpp_prev, q_toward)
         rf = 1.0 if first else rf
         rv = 1.0 if first else rv
         dp = _deficiency(W[S_DP * BLOCK + j], dcnp, ds * Pb[P_ITP * BLOCK + j])
@@ -561,8 +476,8 @@ def lanes_attached(Pb, W, first, dt):
         W[T_CN_PRIME * BLOCK + j] = cn_prime
         W[T_LESF * BLOCK + j] = 1.0 if lesf else 0.0
         W[T_INC * BLOCK + j] = 1.0 if increasing else 0.0
-        W[T_FF * BLOCK + j] = rf
-        W[T_FV * BLOCK + j] = rv
+        W[T_RF * BLOCK + j] = rf
+        W[T_RV * BLOCK + j] = rv
         W[T_DS * BLOCK + j] = ds
         W[T_CM_ATT * BLOCK + j] = cmc_q + cmi_a + cmi_q
         W[T_ALPHA_F * BLOCK + j] = alpha_f
@@ -656,8 +571,8 @@ def lanes_separated(Pb, W, first):
         cn_prime = W[T_CN_PRIME * BLOCK + j]
         lesf = W[T_LESF * BLOCK + j] > 0.5
         increasing = W[T_INC * BLOCK + j] > 0.5
-        rf = W[T_FF * BLOCK + j]  # multipliers of dt/T_f and dt/T_v
-        rv = W[T_FV * BLOCK + j]
+        rf = W[T_RF * BLOCK + j]  # multipliers of dt/T_f and dt/T_v
+        rv = W[T_RV * BLOCK + j]
         ds = W[T_DS * BLOCK + j]
         f_tab = W[T_F_TABLE * BLOCK + j]
         fp_prev = W[S_FP * BLOCK + j]
@@ -762,7 +677,6 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
             pb[r * BLOCK + j] = P[r, src]
         for r in range(mp.shape[0]):
             mpb[r * BLOCK + j] = mp[r, src]
-    g = np.zeros(G_SIZE)
     any_f_exp = False  # work that only some sections need runs in its own loop, for the blocks that have them
     any_m_pow = False
     for j in range(BLOCK):
@@ -777,7 +691,7 @@ def run_block(P, mp, fx, fy, bk, lo, hi, n_samples, dpsi, w, fd, dx, cols, start
     for n in range(n_samples):
         t_0 = (n * dpsi) / w  # the time of sample n as harmonic_sample computes it (psi / omega)
         t_p1 = ((n + 1) * dpsi) / w
-        generate(mpb, W, g, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero)
+        generate(mpb, W, n, n_samples, dpsi, w, fd, dx, t_m2, t_m1, t_0, t_p1, t_2, zero)
         dt = 0.0 if n == 0 else t_0 - t_m1
         first = n == 0
         lanes_attached(pb, W, first, dt)

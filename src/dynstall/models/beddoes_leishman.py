@@ -511,48 +511,38 @@ def tc_rules(kp, tau, lesf, increasing, tesf, fpp, q_toward):
     not decreasing; ``tesf``: trailing-edge separation progressing; ``fpp``: f''; ``q_toward``: the pitch-rate
     derivative moves toward alpha0 (last sigma3 rule of §1.7 B).  Returns (factor on T_f, factor on T_v).
     """
-    if kp.tc_mode == TC_FIXED:
-        return 1.0, 1.0
-    vrtx = 0.0 < tau <= kp.tvl
-    if kp.tc_mode == TC_LB89:
-        if vrtx:
-            ff = 0.5
-        elif kp.tvl < tau <= 2.0 * kp.tvl:
-            ff = 4.0
-        elif (not increasing) and (not lesf):
-            ff = 0.5
-        else:
-            ff = 1.0
-        fv = 1.0 if (increasing and vrtx) else 0.5
-        return ff, fv
-    # OpenFAST UAMod 3 (sigma1 on T_f, sigma3 on T_v); factor = 1/sigma
-    if tesf:
-        if not increasing:
-            s1 = 2.0
-        elif not lesf:
-            s1 = 1.0
-        elif fpp <= 0.7:
-            s1 = 2.0
-        else:
-            s1 = 1.75
-    else:
-        s1 = 1.0
-        if not lesf:
-            s1 = 0.5
-        if vrtx:
-            s1 = 0.25
-        if increasing:
-            s1 = 0.75
-    s3 = 1.0
-    if kp.tvl <= tau <= 2.0 * kp.tvl:
-        s3 = 3.0 if tesf else 4.0
-    elif vrtx:
-        s3 = 1.0 if increasing else 2.0
-    elif not increasing:
-        s3 = 4.0
-    if (not tesf) and q_toward:
-        s3 = 1.0
-    return 1.0 / s1, 1.0 / s3
+    rf, rv = tc_rate_factors(kp.tc_mode, kp.tvl, tau, lesf, increasing, tesf, fpp, q_toward)
+    return 1.0 / rf, 1.0 / rv
+
+
+@jit_inline
+def tc_rate_factors(tc_mode, tvl, tau, lesf, increasing, tesf, fpp, q_toward):
+    """The rules of :func:`tc_rules` as multipliers of the rates ``dt/T_f`` and ``dt/T_v`` (reciprocals of the
+    factors on T_f and T_v), written as selects so that a loop over sections vectorises
+    (:mod:`dynstall.kernels.lb_simd` uses them as they are).
+
+    ``tc_mode``: :data:`TC_FIXED`, :data:`TC_LB89` or :data:`TC_OPENFAST` (an int or the same number as a float).
+    (A) ``lb89``: T_f/2 while the vortex is over the chord, 4 T_f while it passes the trailing edge, T_f/2 during
+    reattachment, T_v/2 unless the vortex is accumulating (spec/MODELS.md §1.7 A); the rate multipliers 2, 1/4 and
+    1/2 are exact.  (B) ``openfast``: ``T_f = T_f0 / sigma1``, ``T_v = T_v0 / sigma3`` (§1.7 B; OpenFAST UAMod 3), so
+    the multipliers are the sigmas themselves.
+    """
+    vrtx = (tau > 0.0) & (tau <= tvl)
+    past = (tau > tvl) & (tau <= 2.0 * tvl)
+    # (A) lb89: factors on T_f and T_v
+    ff_a = 0.5 if vrtx else (4.0 if past else (0.5 if ((not increasing) & (not lesf)) else 1.0))
+    fv_a = 1.0 if (increasing & vrtx) else 0.5
+    # (B) OpenFAST UAMod 3: sigma1 (on T_f; TESF: f'' decreasing) and sigma3 (on T_v)
+    s1_sep = 2.0 if (not increasing) else (1.0 if (not lesf) else (2.0 if fpp <= 0.7 else 1.75))
+    s1_att = 0.75 if increasing else (0.25 if vrtx else (0.5 if (not lesf) else 1.0))
+    s1 = s1_sep if tesf else s1_att
+    in_tv = (tau >= tvl) & (tau <= 2.0 * tvl)
+    s3_out = (1.0 if increasing else 2.0) if vrtx else (4.0 if not increasing else 1.0)
+    s3 = (3.0 if tesf else 4.0) if in_tv else s3_out
+    s3 = 1.0 if ((not tesf) & q_toward) else s3
+    rf = 1.0 if tc_mode == TC_FIXED else ((1.0 / ff_a) if tc_mode == TC_LB89 else s1)
+    rv = 1.0 if tc_mode == TC_FIXED else ((1.0 / fv_a) if tc_mode == TC_LB89 else s3)
+    return rf, rv
 
 
 @jit
