@@ -8,7 +8,9 @@ Leishman–Beddoes theory page of the documentation, ``docs/theory/beddoes_leish
 * pitching-moment constants ``K_alphaM``, ``K_qM`` (Leishman 1988).
 
 The scalar functions are numba-compiled (see :mod:`dynstall.numerics`) so the models call them
-every step.
+every step.  :func:`indicial_attached` is the one discrete-time attached-flow stage (circulatory lag of
+``alpha_3/4``, impulsive normal force, attached pitching moment) of every model with a Beddoes front end: the
+Leishman–Beddoes step and the rotorcraft models (Johnson, Gangwani-type, Sheng) call it.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .numerics import jit
+from .numerics import deficiency, jit, jit_llvm_inline, wrap_pi
 
 
 @dataclass(frozen=True)
@@ -107,3 +109,95 @@ def indicial_transfer(k, amplitudes, exponents):
     for a, b in zip(amplitudes, exponents, strict=True):
         out -= a * 1j * k / (b + 1j * k)
     return out
+
+
+# ----------------------------------------------------------------------------- the discrete-time attached stage
+#: The state slots :func:`indicial_attached` reads and writes, in the order of its ``slots`` argument.
+ATTACHED_SLOTS = ("x1", "x2", "d_alpha_dot", "d_q_dot", "d_m3", "d_m4", "d_mq", "x_q")
+
+
+@jit_llvm_inline
+def decay_ratio(dt_over, tconst):
+    """``dt/T`` of a lag with time constant ``tconst`` (``dt_over`` = ``dt`` in the same units); a large value when
+    ``tconst`` vanishes (the lag then follows its input at once)."""
+    if tconst <= 1e-300:
+        return 1e30
+    return dt_over / tconst
+
+
+@jit_llvm_inline
+def lag_rate(d_prev, x_now, dx, decay):
+    """Deficiency of a rate input and the lagged difference ``x - D`` (Doosttalab et al., App. 6, Eqs. 10-11)."""
+    d = deficiency(d_prev, dx, decay)
+    return d, x_now - d
+
+
+@jit_llvm_inline
+def indicial_attached(
+    kp,
+    x,
+    slots,
+    a34_prev,
+    adot_prev,
+    q_prev,
+    qdot_prev,
+    alpha,
+    adot,
+    q,
+    qdot,
+    mach,
+    ds,
+    c_over_v,
+    first,
+    cn_alpha,
+    kqm_squared,
+):
+    """One step of the compressible indicial attached-flow response (Leishman & Beddoes 1989; Leishman 1988).
+
+    The equations are those of Doosttalab et al. (App. 6), collected on the Leishman–Beddoes theory page
+    (``docs/theory/beddoes_leishman.md``).  ``kp`` carries ``a1, a2, b1, b2`` (circulatory lift), ``a3, a4, b3,
+    b4`` (impulsive moment), ``a5, b5`` (circulatory pitch-rate moment) and ``k_factor``; ``slots`` are the indices
+    in ``x`` of the eight deficiencies named in :data:`ATTACHED_SLOTS`, which are advanced in place.  The
+    ``*_prev`` values are the previous step's ``alpha_3/4``, ``alpha_dot``, ``q`` and ``q_dot`` (the caller keeps
+    them, since it may read them after this stage); ``ds = 2 V dt / c``, ``c_over_v = c / V``; ``first``
+    evaluates the steady state (all deficiencies zero); ``kqm_squared`` uses ``K_qM^2`` in the pitch-rate
+    moment's time constant (Damiani & Hayman 2019 Eqn 1.29) instead of ``K_qM`` (Leishman & Nguyen 1990).
+
+    Returns ``(a34, alpha_e, cni, cmc_q, cmi_a, cmi_q)``: ``alpha_3/4 = alpha + q/2`` (Leishman & Crouse 1989
+    Eq. 9), the effective angle of the circulatory lift *not wrapped* (each caller keeps it on its own branch of
+    the angle), the impulsive normal force, and the circulatory pitch-rate, impulsive-alpha and impulsive-q
+    pitching moments about c/4.
+    """
+    s_x1, s_x2, s_da, s_dq, s_dm3, s_dm4, s_dmq, s_kq3 = slots
+    beta2 = 1.0 - mach * mach
+    # circulatory lag of alpha_3/4: App. 6 Eqs. (4)-(9); increments wrapped across +-180 deg
+    a34 = alpha + 0.5 * q
+    da34 = 0.0 if first else wrap_pi(a34 - a34_prev)
+    x[s_x1] = deficiency(x[s_x1], kp.a1 * da34, kp.b1 * beta2 * ds)  # App. 6 Eq. (8)
+    x[s_x2] = deficiency(x[s_x2], kp.a2 * da34, kp.b2 * beta2 * ds)  # App. 6 Eq. (9)
+    alpha_e = a34 - x[s_x1] - x[s_x2]  # App. 6 Eq. (7)
+    # impulsive normal force: App. 6 Eqs. (10)-(11); 4 T_alpha/M = 4 K_alpha c/V
+    ka = k_alpha(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
+    kq = k_q(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
+    dadot = 0.0 if first else adot - adot_prev
+    dqdot = 0.0 if first else qdot - qdot_prev
+    half_ds = 0.5 * ds  # = V dt / c; dt/(K T_I) = half_ds/(K M)
+    x[s_da], ra = lag_rate(x[s_da], adot, dadot, decay_ratio(half_ds, ka * mach))
+    x[s_dq], rq = lag_rate(x[s_dq], qdot, dqdot, decay_ratio(half_ds, kq * mach))
+    cni_a = 4.0 * ka * c_over_v * ra  # App. 6 Eq. (10)
+    cni_q = kq * c_over_v * rq  # Damiani & Hayman 2019 Eqn 1.19a with a plus sign (piston theory)
+    cni = cni_a + cni_q
+    # attached pitching moment: Leishman (1988) indicial set, App. 6 Eqs. (13)-(22)
+    kam = k_alpha_m(mach, kp.a3, kp.b3, kp.a4, kp.b4)
+    kqm = k_q_m(mach, kp.a5, kp.b5)
+    x[s_dm3], r3 = lag_rate(x[s_dm3], adot, dadot, decay_ratio(half_ds, kp.b3 * kam * mach))
+    x[s_dm4], r4 = lag_rate(x[s_dm4], adot, dadot, decay_ratio(half_ds, kp.b4 * kam * mach))
+    cmi_a = -c_over_v * kam * (kp.a3 * kp.b3 * r3 + kp.a4 * kp.b4 * r4)  # App. 6 Eq. (16)
+    if kqm_squared:
+        kqm = kqm * kqm  # K_qM^2 T_I (Damiani & Hayman 2019 Eqn 1.29)
+    x[s_dmq], rmq = lag_rate(x[s_dmq], qdot, dqdot, decay_ratio(half_ds, kqm * mach))
+    cmi_q = -(7.0 / 12.0) * kqm * c_over_v * rmq  # App. 6 Eq. (20); K_qM not squared (LN90) unless kqm_squared
+    dq = 0.0 if first else q - q_prev
+    x[s_kq3] = deficiency(x[s_kq3], kp.a5 * dq, kp.b5 * beta2 * ds)
+    cmc_q = -(cn_alpha / 16.0) * (q - x[s_kq3])  # App. 6 Eqs. (13)-(14)
+    return a34, alpha_e, cni, cmc_q, cmi_a, cmi_q

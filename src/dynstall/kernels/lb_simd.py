@@ -289,8 +289,8 @@ def _deficiency(d_prev, dx, decay):
 
 @njit_simd_inline
 def _rate_decay(half_ds_over_m, inv_k, k_mach):
-    """``dt / T = half_ds / (K M)`` of the impulsive lags, as ``lb_step``'s ``_decay`` (a large value for a vanishing
-    constant ``K M``), from ``half_ds / M`` and ``1 / K``."""
+    """``dt / T = half_ds / (K M)`` of the impulsive lags, as :func:`dynstall.attached.decay_ratio` (a large value
+    for a vanishing constant ``K M``), from ``half_ds / M`` and ``1 / K``."""
     r = half_ds_over_m * inv_k
     return r if k_mach > 1e-300 else 1e30
 

@@ -5,10 +5,9 @@
 * Per-Mach arrays of scheduled parameters.
 * The Beddoes attached-flow front end (compressible indicial circulatory lag of ``alpha_3/4``, impulsive
   normal force and the attached pitching moment), Leishman & Beddoes (1989) / Leishman (1988) as collected in
-  ``docs/theory/beddoes_leishman.md``.  The Johnson, Gangwani-type and Sheng models use it.  It computes the
-  same quantities as the attached part of :mod:`dynstall.models.beddoes_leishman` (whose step is one
-  monolithic function and cannot be called piecewise); the choices are the same (0.75 factor on K_alpha and
-  K_q, plus sign of the impulsive pitch-rate normal force, ``K_qM`` not squared).
+  ``docs/theory/beddoes_leishman.md``.  The Johnson, Gangwani-type and Sheng models use it.  It is the stage
+  the Leishman–Beddoes step calls too (:func:`dynstall.attached.indicial_attached`), with the same choices
+  (0.75 factor on K_alpha and K_q, plus sign of the impulsive pitch-rate normal force, ``K_qM`` not squared).
 * The RK4 stage arithmetic of the continuous models' fixed-step integrators.
 """
 
@@ -19,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
-from ..numerics import deficiency, interp2, jit, wrap_pi
+from ..attached import indicial_attached
+from ..numerics import interp2, jit, wrap_pi
 from .base import U_ALPHA, U_DT, Parameters, param
 
 DEG = math.pi / 180.0
@@ -115,60 +114,30 @@ N_ATTACHED = 12
 
 
 @jit
-def _lag_rate(d_prev, x_now, dx, decay):
-    d = deficiency(d_prev, dx, decay)
-    return d, x_now - d
-
-
-@jit
-def _decay(dt_over, tconst):
-    if tconst <= 1e-300:
-        return 1e30
-    return dt_over / tconst
-
-
-@jit
 def beddoes_attached(kp, x, o, alpha, adot, q, qdot, mach, ds, c_over_v, first, cn_alpha):
-    """Advance the Beddoes attached-flow deficiencies stored at ``x[o:o + N_ATTACHED]`` by one step.
+    """Advance the Beddoes attached-flow states stored at ``x[o:o + N_ATTACHED]`` by one step.
 
-    ``kp`` must carry the indicial constants ``a1, a2, b1, b2`` (circulatory), ``a3, a4, b3, b4`` (impulsive
-    moment), ``a5, b5`` (circulatory pitch-rate moment) and ``k_factor``.  ``ds = 2 V dt / c``,
-    ``c_over_v = c / V``; ``first`` evaluates the steady state (all deficiencies zero).
+    The stage is :func:`dynstall.attached.indicial_attached` (the one the Leishman–Beddoes step calls), with
+    ``K_qM`` not squared (Leishman & Nguyen 1990); ``kp`` must carry the indicial constants ``a1, a2, b1, b2``,
+    ``a3, a4, b3, b4``, ``a5, b5`` and ``k_factor``.  ``ds = 2 V dt / c``, ``c_over_v = c / V``; ``first``
+    evaluates the steady state (all deficiencies zero).  The previous step's ``alpha_3/4``, rates and ``q`` are
+    kept at ``A_A34 ... A_Q``.
 
-    Returns ``(alpha_e, cn_i, cm_att)``: the effective angle of the circulatory lift (Doosttalab et al.,
-    App. 6, Eqs. 4-9, with ``alpha_3/4 = alpha + q/2``, LC89 Eq. 9), the impulsive normal force
-    (App. 6, Eqs. 10-11) and the unsteady attached pitching moment about c/4 (circulatory pitch-rate term and
-    impulsive terms, App. 6, Eqs. 13-22).
+    Returns ``(alpha_e, cn_i, cm_att)``: the effective angle of the circulatory lift wrapped to [-pi, pi) (these
+    models read their static tables at it; the Leishman–Beddoes step instead keeps ``alpha_e`` within pi of
+    ``alpha_0``), the impulsive normal force and the unsteady attached pitching moment about c/4 (circulatory
+    pitch-rate term and impulsive terms, Doosttalab et al., App. 6, Eqs. 13-22).
     """
-    beta2 = 1.0 - mach * mach
-    a34 = alpha + 0.5 * q
-    da34 = 0.0 if first else wrap_pi(a34 - x[o + A_A34])  # increments wrapped across +-180 deg
-    x[o + A_X1] = deficiency(x[o + A_X1], kp.a1 * da34, kp.b1 * beta2 * ds)  # App. 6 Eq. (8)
-    x[o + A_X2] = deficiency(x[o + A_X2], kp.a2 * da34, kp.b2 * beta2 * ds)  # App. 6 Eq. (9)
-    alpha_e = wrap_pi(a34 - x[o + A_X1] - x[o + A_X2])  # App. 6 Eq. (7)
-    ka = k_alpha(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
-    kq = k_q(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
-    dadot = 0.0 if first else adot - x[o + A_ADOT]
-    dqdot = 0.0 if first else qdot - x[o + A_QDOT]
-    half_ds = 0.5 * ds
-    x[o + A_DA], ra = _lag_rate(x[o + A_DA], adot, dadot, _decay(half_ds, ka * mach))
-    x[o + A_DQ], rq = _lag_rate(x[o + A_DQ], qdot, dqdot, _decay(half_ds, kq * mach))
-    cni = 4.0 * ka * c_over_v * ra + kq * c_over_v * rq  # plus sign on q (OpenFAST has a minus sign)
-    kam = k_alpha_m(mach, kp.a3, kp.b3, kp.a4, kp.b4)
-    kqm = k_q_m(mach, kp.a5, kp.b5)
-    x[o + A_DM3], r3 = _lag_rate(x[o + A_DM3], adot, dadot, _decay(half_ds, kp.b3 * kam * mach))
-    x[o + A_DM4], r4 = _lag_rate(x[o + A_DM4], adot, dadot, _decay(half_ds, kp.b4 * kam * mach))
-    cmi_a = -c_over_v * kam * (kp.a3 * kp.b3 * r3 + kp.a4 * kp.b4 * r4)  # App. 6 Eq. (16)
-    x[o + A_DMQ], rmq = _lag_rate(x[o + A_DMQ], qdot, dqdot, _decay(half_ds, kqm * mach))
-    cmi_q = -(7.0 / 12.0) * kqm * c_over_v * rmq  # App. 6 Eq. (20)
-    dq = 0.0 if first else q - x[o + A_Q]
-    x[o + A_KQ3] = deficiency(x[o + A_KQ3], kp.a5 * dq, kp.b5 * beta2 * ds)
-    cmc_q = -(cn_alpha / 16.0) * (q - x[o + A_KQ3])  # App. 6 Eq. (13)-(14)
+    slots = (o + A_X1, o + A_X2, o + A_DA, o + A_DQ, o + A_DM3, o + A_DM4, o + A_DMQ, o + A_KQ3)
+    a34, alpha_e, cni, cmc_q, cmi_a, cmi_q = indicial_attached(
+        kp, x, slots, x[o + A_A34], x[o + A_ADOT], x[o + A_Q], x[o + A_QDOT], alpha, adot, q, qdot, mach, ds,
+        c_over_v, first, cn_alpha, False,
+    )  # fmt: skip
     x[o + A_A34] = a34
     x[o + A_ADOT] = adot
     x[o + A_QDOT] = qdot
     x[o + A_Q] = q
-    return alpha_e, cni, cmc_q + cmi_a + cmi_q
+    return wrap_pi(alpha_e), cni, cmc_q + cmi_a + cmi_q
 
 
 # ----------------------------------------------------------------------------- RK4 arithmetic

@@ -65,7 +65,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
+from ..attached import indicial_attached
 from ..errors import DynstallWarning, PolarError
 from ..numerics import blend_weight, clip, deficiency, interp2, jit_llvm_inline, lerp, mach_weight, wrap_pi
 from .base import (
@@ -538,6 +538,8 @@ LBKernel = kernel_tuple(
     S_AE,
 ) = range(28)
 N_STATES = 28
+#: The attached-flow deficiencies in the order of :data:`dynstall.attached.ATTACHED_SLOTS`.
+ATTACHED = (S_X1, S_X2, S_DA, S_DQ, S_DM3, S_DM4, S_DMQ, S_KQ3)
 # diagnostic output columns (after the common six)
 (Y_ALPHA_E, Y_CN_PRIME, Y_F_PRIME, Y_CNV, Y_CMV, Y_TAU, Y_CNP, Y_CNI) = range(6, 14)
 DIAGNOSTICS = ("alpha_e", "cn_prime", "f_prime", "cn_v", "cm_v", "tau_v", "cn_potential", "cn_impulsive")
@@ -641,21 +643,6 @@ def mach_blend(low, high, mach):
 
 
 @jit_llvm_inline
-def lag_rate(d_prev, x_now, dx, decay):
-    """Deficiency of a rate input and the lagged difference ``x - D`` (App. 6 Eqs. 10-11)."""
-    d = deficiency(d_prev, dx, decay)
-    return d, x_now - d
-
-
-@jit_llvm_inline
-def _decay(dt_over, tconst):
-    """``dt/T`` for a time constant ``tconst`` (returns a large value when ``tconst`` is 0)."""
-    if tconst <= 1e-300:
-        return 1e30
-    return dt_over / tconst
-
-
-@jit_llvm_inline
 def lb_step(kp, x, u, y):
     """Advance the Leishman–Beddoes state ``x`` by one step to the input row ``u``; outputs into ``y``.
 
@@ -671,7 +658,6 @@ def lb_step(kp, x, u, y):
     first = dt <= 0.0
     c_over_v = kp.chord / speed
     ds = 2.0 * dt / c_over_v  # distance travelled in semichords, ds = 2 V dt / c
-    beta2 = 1.0 - mach * mach
     # polar-derived parameters at this Mach number (linear in Mach over the polar family)
     im, wm = mach_weight(kp.mach_grid, mach)
     cn_alpha = lerp(kp.cn_alpha, im, wm)
@@ -679,42 +665,16 @@ def lb_step(kp, x, u, y):
     cn1 = lerp(kp.cn1, im, wm)
     cn2 = lerp(kp.cn2, im, wm)
 
-    # --- attached flow, circulatory: App. 6 Eqs. (4)-(9); LC89 Eq. (9) for alpha_3/4
-    a34 = alpha + 0.5 * q
-    da34 = 0.0 if first else wrap_pi(a34 - x[S_A34])  # angle increments wrapped across +-180 deg (V28)
-    x[S_X1] = deficiency(x[S_X1], kp.a1 * da34, kp.b1 * beta2 * ds)
-    x[S_X2] = deficiency(x[S_X2], kp.a2 * da34, kp.b2 * beta2 * ds)
-    alpha_e = a34 - x[S_X1] - x[S_X2]
+    # --- attached flow: circulatory lag of alpha_3/4 (App. 6 Eqs. 4-9), impulsive normal force (App. 6 Eqs. 10-11)
+    # and attached pitching moment (Leishman 1988; App. 6 Eqs. 13-22), attached.indicial_attached
+    a34, alpha_e, cni, cmc_q, cmi_a, cmi_q = indicial_attached(
+        kp, x, ATTACHED, x[S_A34], x[S_ADOT], x[S_Q], x[S_QDOT], alpha, adot, q, qdot, mach, ds, c_over_v, first,
+        cn_alpha, kp.kqm_sq == 1,
+    )  # fmt: skip
     if abs(alpha_e - alpha0) > math.pi:  # a motion that has turned through +-180 deg: the same physical angle
         alpha_e = alpha0 + wrap_pi(alpha_e - alpha0)
     cnc = cn_alpha * (alpha_e - alpha0)
-
-    # --- impulsive normal force: App. 6 Eqs. (10)-(11); D&H Eqns 1.10-1.11.  4 T_alpha/M = 4 K_alpha c/V.
-    ka = k_alpha(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
-    kq = k_q(mach, kp.a1, kp.b1, kp.a2, kp.b2, kp.k_factor)
-    dadot = 0.0 if first else adot - x[S_ADOT]
-    dqdot = 0.0 if first else qdot - x[S_QDOT]
-    half_ds = 0.5 * ds  # = V dt / c; dt/(K T_I) = half_ds/(K M)
-    x[S_DA], ra = lag_rate(x[S_DA], adot, dadot, _decay(half_ds, ka * mach))
-    x[S_DQ], rq = lag_rate(x[S_DQ], qdot, dqdot, _decay(half_ds, kq * mach))
-    cni_a = 4.0 * ka * c_over_v * ra  # App. 6 Eq. (10)
-    cni_q = kq * c_over_v * rq  # D&H Eqn 1.19a with a plus sign (piston theory)
-    cni = cni_a + cni_q
     cnp = cnc + cni  # App. 6 Eq. (1), potential (attached) normal force
-
-    # --- attached pitching moment: Leishman (1988) indicial set, App. 6 Eqs. (13)-(22)
-    kam = k_alpha_m(mach, kp.a3, kp.b3, kp.a4, kp.b4)
-    kqm = k_q_m(mach, kp.a5, kp.b5)
-    x[S_DM3], r3 = lag_rate(x[S_DM3], adot, dadot, _decay(half_ds, kp.b3 * kam * mach))
-    x[S_DM4], r4 = lag_rate(x[S_DM4], adot, dadot, _decay(half_ds, kp.b4 * kam * mach))
-    cmi_a = -c_over_v * kam * (kp.a3 * kp.b3 * r3 + kp.a4 * kp.b4 * r4)  # App. 6 Eq. (16)
-    if kp.kqm_sq == 1:
-        kqm = kqm * kqm  # K_qM^2 T_I (Damiani & Hayman 2019 Eqn 1.29)
-    x[S_DMQ], rmq = lag_rate(x[S_DMQ], qdot, dqdot, _decay(half_ds, kqm * mach))
-    cmi_q = -(7.0 / 12.0) * kqm * c_over_v * rmq  # App. 6 Eq. (20); K_qM not squared (LN90) unless kqm_form
-    dq = 0.0 if first else q - x[S_Q]
-    x[S_KQ3] = deficiency(x[S_KQ3], kp.a5 * dq, kp.b5 * beta2 * ds)
-    cmc_q = -(cn_alpha / 16.0) * (q - x[S_KQ3])  # App. 6 Eqs. (13)-(14)
 
     # --- leading-edge pressure lag: LC89 Eqs. (17)-(18); App. 6 Eqs. (24)-(25)
     dcnp = 0.0 if first else cnp - x[S_CNP]
