@@ -278,3 +278,93 @@ def test_hart2_mean_loading_with_peters_he():
     assert res.trim["status"] == "converged" and res.converged
     assert res.coefficients["ct_sigma"] == pytest.approx(0.05937, abs=2e-4)
     assert res.at_radius("cnm2", 0.87).mean() == pytest.approx(meas.mean(), rel=0.10)
+
+
+# ----------------------------------------------------------------------------- the periodic dynamic solution
+def _nonlinear_rates(model, mu, lambda_free, tau_of_t):
+    """The state equations ``[M] x' + [V][L]^-1 x = tau/2`` written out from the module docstring, with ``V_T``,
+    ``V`` and ``X = tan(chi/2)`` at the instantaneous inflow (an independent assembly of the nonlinear model)."""
+    m_c, m_s = ph.mass_matrices(model.harmonics)
+    mass = np.concatenate([np.diag(m_c), np.diag(m_s)])
+    sc = len(model.cos_idx)
+
+    def rates(t, x):
+        lam_m = math.sqrt(3.0) * x[model.mean_index]
+        lam = lambda_free + lam_m
+        vt = math.hypot(mu, lam)
+        v = (mu * mu + lam * (lam + lam_m)) / vt
+        l_c, l_s = ph.l_matrices(model.harmonics, math.tan(0.5 * math.atan2(mu, lam)))
+        d_c = np.array([vt if mn == (0, 1) else v for mn in model.cos_idx])
+        r = np.concatenate([d_c * np.linalg.solve(l_c, x[:sc]), v * np.linalg.solve(l_s, x[sc:])])
+        return (0.5 * tau_of_t(t) - r) / mass
+
+    return rates
+
+
+def _forcing(model, eps):
+    """Mean loading near C_T = 0.008 and blade-passage harmonics (4/rev and 8/rev) of relative size ``eps``."""
+    rng = np.random.default_rng(7)
+    n = model.n_states
+    mean = 0.1 * 0.008 * rng.standard_normal(n)
+    mean[model.mean_index] = math.sqrt(3.0) / 2.0 * 0.008
+    c4, s4, c8 = (eps * 0.008 * rng.standard_normal(n) for _ in range(3))
+
+    def tau(t):
+        return mean + c4 * np.cos(4 * t) + s4 * np.sin(4 * t) + c8 * np.cos(8 * t)
+
+    return tau
+
+
+@pytest.mark.parametrize("mu, lambda_free", [(0.0, 0.0), (0.2, 0.01)])
+def test_periodic_solution_matches_the_time_marched_equations(mu, lambda_free):
+    """The periodic solution equals a direct time integration of the nonlinear state equations to second order in
+    the forcing harmonics (halving them divides the error by about four), and the harmonics it adds matter (the
+    steady solution alone is off by first order)."""
+    from scipy.integrate import solve_ivp
+
+    x = np.linspace(0.0125, 0.9875, 40)
+    model = ph.PetersHe(2, x, np.full(40, 0.025))
+    sc = len(model.cos_idx)
+    psi = 2 * math.pi * np.arange(72) / 72
+    errors, steady_errors = [], []
+    for eps in (0.1, 0.05):
+        tau = _forcing(model, eps)
+        hist = np.array([tau(t) for t in psi])
+        per = model.periodic(hist[:, :sc], hist[:, sc:], psi, [4, 8], mu, lambda_free)
+        x0 = np.concatenate([per.alpha, per.beta])
+        rates = _nonlinear_rates(model, mu, lambda_free, tau)
+        sol = solve_ivp(rates, (0.0, 12 * 2 * math.pi), x0, rtol=1e-11, atol=1e-14, dense_output=True)
+        ref = sol.sol(11 * 2 * math.pi + psi).T  # the twelfth revolution: periodic to far below the errors
+        a, b = per.at(psi)
+        errors.append(np.max(np.abs(np.concatenate([a, b], axis=1) - ref)))
+        steady_errors.append(np.max(np.abs(x0[None, :] - ref)))
+    assert errors[0] < 0.05 * steady_errors[0]
+    assert 3.0 < errors[0] / errors[1] < 5.0
+
+
+def test_periodic_solution_of_steady_loads_is_the_steady_solution():
+    x = np.linspace(0.0125, 0.9875, 40)
+    model = ph.PetersHe(4, x, np.full(40, 0.025))
+    sc = len(model.cos_idx)
+    tau = _forcing(model, 0.0)
+    psi = 2 * math.pi * np.arange(72) / 72
+    hist = np.array([tau(t) for t in psi])
+    per = model.periodic(hist[:, :sc], hist[:, sc:], psi, [4, 8], 0.236, 0.02)
+    steady = model.steady(hist[:, :sc].mean(axis=0), hist[:, sc:].mean(axis=0), 0.236, 0.02)
+    assert np.array_equal(per.alpha, steady.alpha) and np.array_equal(per.beta, steady.beta)
+    assert np.max(np.abs(per.alpha_k)) < 1e-15 and np.max(np.abs(per.beta_k)) < 1e-15
+    assert np.allclose(model.induced(per, psi, psi), model.induced(steady, psi), rtol=0.0, atol=1e-15)
+    with pytest.raises(Exception, match="time harmonics"):
+        model.periodic(hist[:, :sc], hist[:, sc:], psi, [36], 0.236, 0.02)
+
+
+def test_pressure_history_means_are_the_pressure_coefficients():
+    x = np.linspace(0.0125, 0.9875, 20)
+    model = ph.PetersHe(3, x, np.full(20, 0.05))
+    rng = np.random.default_rng(3)
+    psi = (2 * math.pi * np.arange(36) / 36)[:, None] + 0.5 * math.pi * np.arange(4)[None, :]
+    lift = rng.random((36, 4, 20))
+    hc, hs = model.pressure_history(lift, psi)
+    tc, ts = model.pressure_coefficients(lift, psi)
+    assert np.allclose(hc.mean(axis=0), tc, rtol=1e-14, atol=1e-16)
+    assert np.allclose(hs.mean(axis=0), ts, rtol=1e-14, atol=1e-16)

@@ -48,15 +48,27 @@ Truncation: ``harmonics = Q`` keeps ``m = 0..Q`` and ``j <= Q + 1`` (the highest
 the truncation of Peters & He 1991): 1 -> 3 states (the Pitt-Peters set), 2 -> 6, 3 -> 10, 4 -> 15 (the default),
 6 -> 28, 8 -> 45.
 
-The rotor solver uses the *steady* solution, ``{alpha} = [L][V]^-1 (1/2){tau}``, with the revolution-mean pressure
-coefficients, updated once per revolution like the steady Pitt-Peters model (:mod:`dynstall.rotor.inflow`); the
-apparent mass is not integrated in the time march.
+Two solutions are offered to the rotor solver, both updated once per revolution from the last revolution's blade
+loads (as the steady Pitt-Peters model of :mod:`dynstall.rotor.inflow`):
+
+* the *steady* solution, ``{alpha} = [L][V]^-1 (1/2){tau}`` with the revolution-mean pressure coefficients
+  (:meth:`PetersHe.steady`);
+* the *periodic dynamic* solution (:meth:`PetersHe.periodic`, the default of ``[inflow] model = "peters-he"``):
+  the steady solution for the mean plus the forced periodic response of the state equations, apparent mass
+  included, to the blade-passage harmonics of the pressure coefficients (orders ``k b`` per revolution for ``b``
+  blades).  For harmonic ``k`` of the rotor azimuth ``psi = Omega t``, ``( )' = d/dpsi`` gives
+  ``(i k [M] + [J]) {alpha_k} = 1/2 {tau_k}``, where ``[J]`` is the Jacobian of ``[V][L]^-1 {alpha}`` at the
+  mean states: ``[V][L]^-1`` at the mean inflow, plus, in the column of the mean state, the change of ``[V]`` and
+  ``[L]`` (through ``lambda_m``, ``V_T``, ``V`` and ``X``) applied to the mean states.  At a periodic solution of
+  the rotor this is the periodic solution of the time-marched equations, linearised about the mean inflow; the
+  tests check it against a direct time integration of the nonlinear equations (the difference is of second order
+  in the harmonics).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -168,10 +180,59 @@ def mass_matrices(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class PetersHeState:
-    """Cosine and sine states ``alpha_n^m``, ``beta_n^m`` (order of :func:`state_indices`)."""
+    """Cosine and sine states ``alpha_n^m``, ``beta_n^m`` (order of :func:`state_indices`).
+
+    ``alpha``, ``beta``: the mean states.  A periodic solution (:meth:`PetersHe.periodic`) adds the complex
+    amplitudes ``alpha_k[k, :]``, ``beta_k[k, :]`` of the orders ``orders[k]`` of the rotor azimuth: the states at
+    azimuth ``psi`` are ``alpha + Re(sum_k alpha_k e^(i orders[k] psi))``.
+    """
 
     alpha: np.ndarray
     beta: np.ndarray
+    orders: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    alpha_k: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=complex))
+    beta_k: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=complex))
+
+    @property
+    def is_periodic(self) -> bool:
+        """True when the state has harmonics in time."""
+        return self.orders.size > 0
+
+    def at(self, psi) -> tuple[np.ndarray, np.ndarray]:
+        """The states at rotor azimuths ``psi`` [rad]: ``(alpha[len(psi), Sc], beta[len(psi), Ss])``."""
+        psi = np.atleast_1d(np.asarray(psi, dtype=float))
+        a = np.broadcast_to(self.alpha, (psi.size, self.alpha.size))
+        b = np.broadcast_to(self.beta, (psi.size, self.beta.size))
+        if not self.is_periodic:
+            return a, b
+        e = np.exp(1j * psi[:, None] * self.orders[None, :])  # [P, K]
+        return a + (e @ self.alpha_k).real, b + (e @ self.beta_k).real
+
+    def relaxed(self, target: PetersHeState, factor: float) -> PetersHeState:
+        """``self + factor (target - self)``, term by term (harmonics missing on one side count as zero)."""
+
+        def mix(old, new):
+            return old + factor * (new - old)
+
+        if not (self.is_periodic or target.is_periodic):
+            return PetersHeState(mix(self.alpha, target.alpha), mix(self.beta, target.beta))
+        orders = target.orders if target.is_periodic else self.orders
+        ak_old, bk_old = self._harmonics_like(orders, target)
+        ak_new, bk_new = target._harmonics_like(orders, self)
+        return PetersHeState(
+            mix(self.alpha, target.alpha), mix(self.beta, target.beta), orders, mix(ak_old, ak_new),
+            mix(bk_old, bk_new),
+        )  # fmt: skip
+
+    def _harmonics_like(self, orders, other) -> tuple[np.ndarray, np.ndarray]:
+        if self.is_periodic:
+            if not np.array_equal(self.orders, orders):
+                raise SimulationError("Peters-He states with different time harmonics cannot be relaxed together")
+            return self.alpha_k, self.beta_k
+        return (
+            np.zeros((orders.size, self.alpha.size), dtype=complex),
+            np.zeros((orders.size, self.beta.size), dtype=complex),
+        )
 
 
 class PetersHe:
@@ -219,14 +280,26 @@ class PetersHe:
         ``lift[t, k, i]``: load normal to the disk per unit span of blade ``k`` at station ``i`` and time ``t``,
         already divided by ``rho Omega^2 R^3``; ``psi[t, k]`` the blades' azimuths [rad].
         """
+        sum_c, sum_s = self._blade_sums(lift, psi)
+        return self._fac_c * sum_c.mean(axis=0), sum_s.mean(axis=0) / math.pi
+
+    def pressure_history(self, lift: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``tau_n^mc``, ``tau_n^ms`` at every time of ``lift`` (``[t, Sc]``, ``[t, Ss]``; arguments as
+        :meth:`pressure_coefficients`, whose values are the means of these)."""
+        sum_c, sum_s = self._blade_sums(lift, psi)
+        return self._fac_c * sum_c, sum_s / math.pi
+
+    @property
+    def _fac_c(self) -> np.ndarray:
+        return np.where(self.m_c == 0, 1.0 / (2.0 * math.pi), 1.0 / math.pi)
+
+    def _blade_sums(self, lift, psi):
+        """``sum_q int L_q phi dx (cos m psi_q, sin m psi_q)`` at every time: ``[t, Sc]``, ``[t, Ss]``."""
         span_c = np.einsum("tki,si->tks", lift * self.dx, self.phi_c)  # int L_q phi dx
         span_s = np.einsum("tki,si->tks", lift * self.dx, self.phi_s)
         cos_m = np.cos(self.m_c[None, None, :] * psi[:, :, None])
         sin_m = np.sin(self.m_s[None, None, :] * psi[:, :, None])
-        fac_c = np.where(self.m_c == 0, 1.0 / (2.0 * math.pi), 1.0 / math.pi)
-        tau_c = fac_c * (span_c * cos_m).sum(axis=1).mean(axis=0)
-        tau_s = (span_s * sin_m).sum(axis=1).mean(axis=0) / math.pi
-        return tau_c, tau_s
+        return (span_c * cos_m).sum(axis=1), (span_s * sin_m).sum(axis=1)
 
     def steady(self, tau_c: np.ndarray, tau_s: np.ndarray, mu: float, lambda_free: float) -> PetersHeState:
         """Steady states ``{alpha} = [L][V]^-1 (1/2){tau}`` (Peters & He 1991, without the rate terms).
@@ -250,25 +323,97 @@ class PetersHe:
         alpha, beta = self._solve(tau_c, tau_s, mu, lam, lam - lambda_free, col_mean)
         return PetersHeState(alpha, beta)
 
-    def _solve(self, tau_c, tau_s, mu, lam, lam_m, col_mean):
+    def periodic(
+        self, tau_c: np.ndarray, tau_s: np.ndarray, psi: np.ndarray, orders, mu: float, lambda_free: float
+    ) -> PetersHeState:
+        """The periodic solution of the state equations for pressure coefficients over one revolution.
+
+        ``tau_c[t, Sc]``, ``tau_s[t, Ss]`` (:meth:`pressure_history`) at the rotor azimuths ``psi[t]``, equally
+        spaced over one revolution; ``orders``: the harmonics of ``psi`` to resolve (each below half the number of
+        samples).  The mean states are :meth:`steady` of the mean coefficients; harmonic ``k`` solves
+        ``(i k [M] + [V][L]^-1) {alpha_k} = 1/2 {tau_k}`` (module docstring) with ``[L]``, ``[V]`` at that mean
+        inflow, ``tau_k = (2/N) sum_t tau(t) e^(-i k psi_t)``.
+        """
+        psi = np.asarray(psi, dtype=float)
+        orders = np.asarray(orders, dtype=int)
+        n = psi.size
+        if orders.size and (orders.min() < 1 or 2 * orders.max() >= n):
+            raise SimulationError(
+                f"Peters-He time harmonics {orders.tolist()} need 1 <= k < {n / 2:g} with {n} samples per revolution"
+            )
+        mean = self.steady(tau_c.mean(axis=0), tau_s.mean(axis=0), mu, lambda_free)
+        if not orders.size:
+            return mean
+        jac = self._jacobian(mean, mu, lambda_free)
+        mass = np.diag(np.concatenate([np.diag(m) for m in mass_matrices(self.harmonics)]))
+        e = np.exp(-1j * orders[:, None] * psi[None, :]) * (2.0 / n)  # [K, t]
+        tau_k = np.concatenate([e @ tau_c, e @ tau_s], axis=1)  # [K, Sc + Ss]
+        x_k = np.array([np.linalg.solve(1j * k * mass + jac, 0.5 * t) for k, t in zip(orders, tau_k, strict=True)])
+        sc = len(self.cos_idx)
+        return PetersHeState(mean.alpha, mean.beta, orders, x_k[:, :sc], x_k[:, sc:])
+
+    def _rates_matrix(self, mu: float, lambda_free: float, lam_m: float) -> np.ndarray:
+        """``[V][L]^-1`` of all states (cosine then sine) at the mean inflow ``lambda_free + lam_m``; ``V_T`` for
+        the mean state, ``V`` for the others (the state equations of the module docstring)."""
+        vt, v, x_skew = self._flow(mu, lambda_free + lam_m, lam_m)
+        blocks = []
+        for pattern, idx in ((self._pattern_c, self.cos_idx), (self._pattern_s, self.sin_idx)):
+            if not idx:
+                continue
+            d = np.array([vt if mn == (0, 1) else v for mn in idx])
+            blocks.append(d[:, None] * np.linalg.inv(_l_from(pattern, x_skew)))
+        out = np.zeros((self.n_states, self.n_states))
+        k = 0
+        for blk in blocks:
+            out[k : k + len(blk), k : k + len(blk)] = blk
+            k += len(blk)
+        return out
+
+    def _jacobian(self, mean: PetersHeState, mu: float, lambda_free: float) -> np.ndarray:
+        """Jacobian of ``[V][L]^-1 {alpha}`` at the mean states: the matrix at the mean inflow plus, in the column
+        of the mean state, the change of ``[V]`` and ``[L]`` with ``lambda_m = sqrt(3) alpha_1^0`` (central
+        difference) applied to the mean states."""
+        x0 = np.concatenate([mean.alpha, mean.beta])
+        lam_m = math.sqrt(3.0) * mean.alpha[self.mean_index]
+        jac = self._rates_matrix(mu, lambda_free, lam_m)
+        h = 1e-6 * max(abs(lam_m), 1e-3)
+        dg = (self._rates_matrix(mu, lambda_free, lam_m + h) - self._rates_matrix(mu, lambda_free, lam_m - h)) @ x0
+        jac[:, self.mean_index] += math.sqrt(3.0) * dg / (2.0 * h)
+        return jac
+
+    @staticmethod
+    def _flow(mu: float, lam: float, lam_m: float) -> tuple[float, float, float]:
+        """``(V_T, V, X)``: total flow, mass-flow parameter and ``tan(chi/2)`` (Peters & He 1991)."""
         vt = math.sqrt(mu * mu + lam * lam)
         if vt <= 0.0:
             raise SimulationError("Peters-He inflow needs a nonzero mass flow (mu = lambda = 0)")
         v = (mu * mu + lam * (lam + lam_m)) / vt  # Peters & He 1991 (mass-flow parameter)
         x_skew = math.tan(0.5 * math.atan2(mu, lam))  # X = tan(chi/2)
+        return vt, v, x_skew
+
+    def _solve(self, tau_c, tau_s, mu, lam, lam_m, col_mean):
+        vt, v, x_skew = self._flow(mu, lam, lam_m)
         l_c, l_s = _l_from(self._pattern_c, x_skew), _l_from(self._pattern_s, x_skew)
         v_c = np.where(col_mean, vt, v)
         alpha = l_c @ (0.5 * tau_c / v_c)
         beta = l_s @ (0.5 * tau_s / v) if tau_s.size else np.zeros(0)
         return alpha, beta
 
-    def induced(self, state: PetersHeState, psi) -> np.ndarray:
-        """Induced inflow ``[len(psi), n_stations]`` at the stations for azimuths ``psi`` [rad] ."""
+    def induced(self, state: PetersHeState, psi, time=None) -> np.ndarray:
+        """Induced inflow ``[len(psi), n_stations]`` at the stations for blade azimuths ``psi`` [rad].
+
+        ``time``: the rotor azimuth ``Omega t`` [rad] of each entry of ``psi`` (a scalar for all), which a periodic
+        state needs; ``None`` uses the mean states.
+        """
         psi = np.atleast_1d(np.asarray(psi, dtype=float))
-        c = np.cos(psi[:, None] * self.m_c[None, :]) * state.alpha[None, :]
+        if time is None or not state.is_periodic:
+            a, b = state.alpha[None, :], state.beta[None, :]
+        else:
+            a, b = state.at(np.broadcast_to(np.asarray(time, dtype=float), psi.shape))
+        c = np.cos(psi[:, None] * self.m_c[None, :]) * a
         out = c @ self.phi_c
         if self.phi_s.size:
-            s = np.sin(psi[:, None] * self.m_s[None, :]) * state.beta[None, :]
+            s = np.sin(psi[:, None] * self.m_s[None, :]) * b
             out = out + s @ self.phi_s
         return out
 
