@@ -368,3 +368,23 @@ def test_pressure_history_means_are_the_pressure_coefficients():
     tc, ts = model.pressure_coefficients(lift, psi)
     assert np.allclose(hc.mean(axis=0), tc, rtol=1e-14, atol=1e-16)
     assert np.allclose(hs.mean(axis=0), ts, rtol=1e-14, atol=1e-16)
+
+
+def test_rotor_with_the_periodic_dynamic_solution():
+    """Two harmonics (states up to m = 2) on four blades: the steady solution gives the reference blade an inflow
+    with harmonics up to 2/rev only; the dynamic one adds the 4/rev response of the states, seen by the blade at
+    2 to 6/rev.  The run is periodic and its thrust close to the steady one (states below m = b/2 carry no
+    blade-fixed loading)."""
+    runs = {}
+    for d in (0, 1):
+        text = _short_case(f'model = "peters-he"\nharmonics = 2\ndynamic_harmonics = {d}\n')
+        runs[d] = load_rotor_case(text=text, base=EXAMPLES).run()
+        assert runs[d].converged
+    spectra = {d: np.abs(np.fft.rfft(r.map("inflow"), axis=0)) / r.map("inflow").shape[0] for d, r in runs.items()}
+    assert np.max(spectra[0][3:8]) < 1e-12  # steady: nothing above 2/rev
+    assert np.max(spectra[1][4]) > 1e-5 and np.max(spectra[1][3:8]) > 100 * np.max(spectra[0][3:8])
+    assert runs[1].coefficients["ct_sigma"] == pytest.approx(runs[0].coefficients["ct_sigma"], rel=0.02)
+    with pytest.raises(ParameterError, match=r"dynamic_harmonics must be an integer in \[0, 8\]"):
+        Inflow("peters-he", dynamic_harmonics=9)
+    with pytest.raises(ParameterError, match=r"dynamic_harmonics apply to 'peters-he' only"):
+        Inflow("drees", dynamic_harmonics=1)

@@ -53,6 +53,7 @@ with dynstall, e.g. ``"sc1095_genhel.c81"``)::
     wake_trailers = 0                #   radial bins trailing filaments (0: every panel edge)
     wake_core_radius_chords = 0.5    #   vortex core radius [chords]
     harmonics = 4                    # peters-he: highest harmonic and radial power (4: 15 states)
+    dynamic_harmonics = 0            #   blade-passage harmonics of the periodic dynamic solution (0: steady)
 
     [trim]
     mode = "thrust"                  # thrust, fixed-collective, prescribed
@@ -138,6 +139,7 @@ SCHEMA = {
         "wake_trailers": int,
         "wake_core_radius_chords": NUM,
         "harmonics": int,
+        "dynamic_harmonics": int,
     },
     "trim": {
         "mode": str,
@@ -445,6 +447,7 @@ def _build(label, base, data, airfoils, path) -> RotorCase:
         relaxation=float(inf.get("relaxation", 0.5)),
         wake=wake,
         harmonics=inf.get("harmonics"),
+        dynamic_harmonics=inf.get("dynamic_harmonics"),
     )
     tr = data["trim"]
     tkw = {k: tr[k] for k in TrimTarget.__dataclass_fields__ if k in tr}

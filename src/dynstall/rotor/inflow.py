@@ -187,8 +187,8 @@ class Inflow:
         :data:`LINEAR_MODELS` (momentum mean plus a first-harmonic gradient; ``drees`` is the default) or
         ``pitt-peters`` (steady Pitt-Peters, solved jointly with the airloads), ``rigid-wake`` (the prescribed
         helical vortex wake of :mod:`dynstall.rotor.wake`, convected by the momentum inflow of ``uniform``), or
-        ``peters-he`` (the steady Peters-He finite-state inflow of :mod:`dynstall.rotor.peters_he`, solved
-        jointly with the airloads).
+        ``peters-he`` (the Peters-He finite-state inflow of :mod:`dynstall.rotor.peters_he`, solved jointly
+        with the airloads: its steady solution, or with ``dynamic_harmonics`` its periodic dynamic solution).
     kappa : float
         Induced-power factor on the momentum inflow (1 = ideal; 1.15 is typical).
     value : float
@@ -200,6 +200,10 @@ class Inflow:
     harmonics : int, optional
         ``peters-he``: highest harmonic and highest radial power of the shape functions (default 4: 15 states);
         must be None for the other models.
+    dynamic_harmonics : int, optional
+        ``peters-he``: number of blade-passage harmonics (orders ``b``, ``2 b``, ... per revolution for ``b``
+        blades) in the periodic dynamic solution, with the apparent mass of the state equations (default 0: the
+        steady solution, revolution-mean loads only; at most 8); must be None for the other models.
     """
 
     model: str = "drees"
@@ -208,6 +212,7 @@ class Inflow:
     relaxation: float = 0.5
     wake: object = None
     harmonics: int | None = None
+    dynamic_harmonics: int | None = None
 
     def __post_init__(self):
         if self.model not in INFLOW_MODELS:
@@ -224,18 +229,27 @@ class Inflow:
 
             object.__setattr__(self, "wake", WakeSettings())
         if self.model in FINITE_STATE_MODELS:
-            from .peters_he import DEFAULT_HARMONICS, state_indices
+            from .peters_he import DEFAULT_DYNAMIC_HARMONICS, DEFAULT_HARMONICS, state_indices
 
             if self.harmonics is None:
                 object.__setattr__(self, "harmonics", DEFAULT_HARMONICS)
             state_indices(self.harmonics)  # validates
+            if self.dynamic_harmonics is None:
+                object.__setattr__(self, "dynamic_harmonics", DEFAULT_DYNAMIC_HARMONICS)
+            if int(self.dynamic_harmonics) != self.dynamic_harmonics or not 0 <= self.dynamic_harmonics <= 8:
+                raise ParameterError(
+                    f"Peters-He dynamic_harmonics must be an integer in [0, 8] (0: the steady solution), "
+                    f"got {self.dynamic_harmonics!r}"
+                )
             if self.kappa != 1.0:
                 raise ParameterError(
                     f"inflow kappa applies to the momentum-based models, not to 'peters-he' "
                     f"(got kappa = {self.kappa!r})"
                 )
-        elif self.harmonics is not None:
-            raise ParameterError(f"inflow harmonics apply to 'peters-he' only, not to '{self.model}'")
+        else:
+            for name in ("harmonics", "dynamic_harmonics"):
+                if getattr(self, name) is not None:
+                    raise ParameterError(f"inflow {name} apply to 'peters-he' only, not to '{self.model}'")
 
     @property
     def is_wake(self) -> bool:

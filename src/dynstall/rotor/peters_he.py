@@ -53,8 +53,8 @@ loads (as the steady Pitt-Peters model of :mod:`dynstall.rotor.inflow`):
 
 * the *steady* solution, ``{alpha} = [L][V]^-1 (1/2){tau}`` with the revolution-mean pressure coefficients
   (:meth:`PetersHe.steady`);
-* the *periodic dynamic* solution (:meth:`PetersHe.periodic`, the default of ``[inflow] model = "peters-he"``):
-  the steady solution for the mean plus the forced periodic response of the state equations, apparent mass
+* the *periodic dynamic* solution (:meth:`PetersHe.periodic`, ``[inflow] dynamic_harmonics`` > 0): the steady
+  solution for the mean plus the forced periodic response of the state equations, apparent mass
   included, to the blade-passage harmonics of the pressure coefficients (orders ``k b`` per revolution for ``b``
   blades).  For harmonic ``k`` of the rotor azimuth ``psi = Omega t``, ``( )' = d/dpsi`` gives
   ``(i k [M] + [J]) {alpha_k} = 1/2 {tau_k}``, where ``[J]`` is the Jacobian of ``[V][L]^-1 {alpha}`` at the
@@ -63,6 +63,13 @@ loads (as the steady Pitt-Peters model of :mod:`dynstall.rotor.inflow`):
   the rotor this is the periodic solution of the time-marched equations, linearised about the mean inflow; the
   tests check it against a direct time integration of the nonlinear equations (the difference is of second order
   in the harmonics).
+
+The steady solution is the default: it is the actuator-disk limit (loads spread over the disk), as the momentum and
+Pitt-Peters models are, and it converges with the number of harmonics.  The dynamic solution sees the blades as
+discrete: with ``b`` blades, the states of order ``m >= b/2`` are driven at ``b``/rev by the blade-fixed part of
+the loading (a blade's mean load gives ``tau^m`` at ``m``/rev for ``m = b``), which the blades then see as a
+steady inflow.  On the UH-60A-like rotor at low thrust this moves the thrust by a few per cent, and the result no
+longer converges with the number of harmonics (``docs/rotor.md``).
 """
 
 from __future__ import annotations
@@ -79,6 +86,9 @@ from ..numerics import damped_fixed_point
 MAX_HARMONICS = 12
 #: Default truncation: 4 harmonics, highest radial power 4, 15 states (the truncation of Peters & He 1991).
 DEFAULT_HARMONICS = 4
+#: Default number of blade-passage harmonics of the periodic dynamic solution: 0, the steady (actuator-disk) solution
+#: (see the module docstring and ``docs/rotor.md`` for why).
+DEFAULT_DYNAMIC_HARMONICS = 0
 
 
 def double_factorial(n: int) -> int:

@@ -155,8 +155,7 @@ class _March:
     n_hist: np.ndarray  # [n]: valid history entries of each section (0 after a bypass)
     inflow: InflowState
     wake_map: np.ndarray | None = None  # [n_psi, n_stations]: induced inflow of the prescribed wake
-    ph_alpha: np.ndarray | None = None  # Peters-He cosine states alpha_n^m
-    ph_beta: np.ndarray | None = None  # Peters-He sine states beta_n^m
+    ph: object = None  # Peters-He states (a PetersHeState: immutable, shared by copies)
     bank_x: np.ndarray | None = None
     bank_active: np.ndarray | None = None
     revolutions: int = 0
@@ -178,8 +177,6 @@ class _March:
             "q_hist",
             "n_hist",
             "wake_map",
-            "ph_alpha",
-            "ph_beta",
             "bank_x",
             "bank_active",
         ):
@@ -346,8 +343,7 @@ class RotorSolver:
             wake_map=None
             if self.wake is None
             else np.full((self.wake.n_psi, self.ns), infl.lambda_0 - self.lambda_free),  # momentum start
-            ph_alpha=None if ph0 is None else ph0.alpha,
-            ph_beta=None if ph0 is None else ph0.beta,
+            ph=ph0,
         )
 
     # ------------------------------------------------------------------------------------------------ state
@@ -382,9 +378,7 @@ class RotorSolver:
     def _wake_inflow(self, st: _March, psi: float) -> np.ndarray:
         """Induced inflow of the wake map or the Peters-He states at every section (zeros without either)."""
         if self.peters_he is not None:
-            from .peters_he import PetersHeState
-
-            return self.peters_he.induced(PetersHeState(st.ph_alpha, st.ph_beta), psi + self.blade_offset).ravel()
+            return self.peters_he.induced(st.ph, psi + self.blade_offset, time=psi).ravel()
         if self.wake is None:
             return self._work["zeros"]
         return self.wake.at(st.wake_map, psi + self.blade_offset).ravel()
@@ -429,30 +423,36 @@ class RotorSolver:
         return d_coef, float(np.sqrt(np.mean(change * change)))
 
     def _update_peters_he(self, st: _March, rec: dict, psi: np.ndarray) -> float:
-        """New Peters-He states from the last revolution's blade loads (steady solution, under-relaxed).
+        """New Peters-He states from the last revolution's blade loads (under-relaxed like the other inflow models).
 
-        The pressure coefficients are the revolution means of :meth:`~dynstall.rotor.peters_he.PetersHe.
-        pressure_coefficients` with the thrust component ``F_n cos(beta)`` of every station's normal force (the
-        load the hub thrust sums); the steady states ``[L][V]^-1 (1/2){tau}`` (Peters & He 1991) are relaxed like
-        the other inflow models.  Returns the largest change of the induced inflow over the stations on a 10 deg
-        azimuth grid (the measure that enters the periodicity test); ``st.inflow`` reports Pitt-Peters'
-        coefficients of the states (:meth:`~dynstall.rotor.peters_he.PetersHe.first_harmonic`).
+        The pressure coefficients (:meth:`~dynstall.rotor.peters_he.PetersHe.pressure_history`) come from the thrust
+        component ``F_n cos(beta)`` of every station's normal force (the load the hub thrust sums).  With
+        ``dynamic_harmonics`` > 0 the states are the periodic dynamic solution
+        (:meth:`~dynstall.rotor.peters_he.PetersHe.periodic`: the orders ``b, 2 b, ...`` per revolution below half
+        the steps of a revolution), else the steady solution ``[L][V]^-1 (1/2){tau}`` of the revolution means
+        (Peters & He 1991).  Returns the largest change of the induced inflow over the reference blade's stations
+        on a 10 deg azimuth grid (the measure that enters the periodicity test); ``st.inflow`` reports Pitt-Peters'
+        coefficients of the mean states (:meth:`~dynstall.rotor.peters_he.PetersHe.first_harmonic`).
         """
-        from .peters_he import PetersHeState
-
         ph, r, cond = self.peters_he, self.rotor, self.condition
         nps = psi.size
         cosb = np.cos(rec["beta"]) if self.settings.kinematics == "exact" else np.ones_like(rec["beta"])
         lift = rec["f_n"].reshape(nps, self.nb, self.ns) * cosb[:, :, None]
         lift = lift / (cond.density_kg_m3 * r.omega_rad_s**2 * r.radius_m**3)
-        tau_c, tau_s = ph.pressure_coefficients(lift, psi[:, None] + self.blade_offset[None, :])
-        target = ph.steady(tau_c, tau_s, cond.advance_ratio, self.lambda_free)
-        f = self.inflow.relaxation
-        old = PetersHeState(st.ph_alpha, st.ph_beta)
-        new = PetersHeState(old.alpha + f * (target.alpha - old.alpha), old.beta + f * (target.beta - old.beta))
+        blades = psi[:, None] + self.blade_offset[None, :]
+        orders = self.nb * np.arange(1, self.inflow.dynamic_harmonics + 1)
+        orders = orders[2 * orders < nps]
+        if orders.size:
+            tau_c, tau_s = ph.pressure_history(lift, blades)
+            target = ph.periodic(tau_c, tau_s, psi, orders, cond.advance_ratio, self.lambda_free)
+        else:
+            tau_c, tau_s = ph.pressure_coefficients(lift, blades)
+            target = ph.steady(tau_c, tau_s, cond.advance_ratio, self.lambda_free)
+        old = st.ph
+        new = old.relaxed(target, self.inflow.relaxation)
         grid = np.arange(36) * (math.pi / 18.0)
-        change = float(np.max(np.abs(ph.induced(new, grid) - ph.induced(old, grid))))
-        st.ph_alpha, st.ph_beta = new.alpha, new.beta
+        change = float(np.max(np.abs(ph.induced(new, grid, time=grid) - ph.induced(old, grid, time=grid))))
+        st.ph = new
         lam_i0, lam_c, lam_s = ph.first_harmonic(new)
         st.inflow = InflowState(self.lambda_free + lam_i0, lam_c, lam_s)
         return change
