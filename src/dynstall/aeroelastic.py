@@ -439,10 +439,44 @@ def structure_rk4(sp, z, dt, f0l, f0m, f1l, f1m):
     return z + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
+# loads record of the staggered typical section: (lift, moment) at the last step and the one before
+(F_L, F_M, F_L_PREV, F_M_PREV) = range(4)
+
+
+@jit
+def typical_advance(data, t, n, u):
+    """Staggered coupling, structure side (:func:`dynstall.kernels.codegen.coupled_module`): the loads at ``t[n]``
+    extrapolated linearly from the last two steps, the structure advanced to ``t[n]`` by :func:`structure_rk4`
+    with the loads linear over the step, and the model's input row ``u`` from its state and the accelerations at
+    the extrapolated loads.  ``data = (sp, z, f, struct, alpha)``: section constants, structural state, loads
+    record (``F_*``), and the records of the state and the angle."""
+    sp, z, f = data[0], data[1], data[2]
+    dt = t[n] - t[n - 1]
+    next_l = 2.0 * f[F_L] - f[F_L_PREV]
+    next_m = 2.0 * f[F_M] - f[F_M_PREV]
+    z[:] = structure_rk4(sp, z, dt, f[F_L], f[F_M], next_l, next_m)
+    hdd, thdd = section_accelerations(sp, z, next_l, next_m)
+    section_input(sp, z, hdd, thdd, dt, u)
+
+
+@jit
+def typical_loads(data, t, n, u, y):
+    """Staggered coupling, load side: the section loads of the model's outputs ``y`` at ``t[n]`` into the loads
+    record, and the structural state and the angle into their records (see :func:`typical_advance`)."""
+    sp, z, f, struct, alpha = data
+    lift, moment = section_loads(sp, y)
+    f[F_L_PREV] = f[F_L]
+    f[F_M_PREV] = f[F_M]
+    f[F_L] = lift
+    f[F_M] = moment
+    struct[n] = z
+    alpha[n] = u[0]
+
+
 def _staggered(mdl, sec, section, t, engine):
+    from .kernels.codegen import coupled_function
+
     s, kp, x, y0, acc = _initial(mdl, sec, section)
-    cls = type(mdl)
-    step = cls.step if engine == "numba" else getattr(cls.step, "py_func", cls.step)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
     y[0] = y0
@@ -450,18 +484,10 @@ def _staggered(mdl, sec, section, t, engine):
     struct[0] = s
     alpha = np.zeros(t.size)
     alpha[0] = section.input_row(s, acc)[0]
-    f_now = f_prev = section.loads(y0)
-    u = np.zeros(7)
-    for n in range(1, t.size):
-        dt = t[n] - t[n - 1]
-        f_next = (2.0 * f_now[0] - f_prev[0], 2.0 * f_now[1] - f_prev[1])  # linear extrapolation over the step
-        s = structure_rk4(section.sp, s, dt, f_now[0], f_now[1], f_next[0], f_next[1])
-        hdd, thdd = section_accelerations(section.sp, s, f_next[0], f_next[1])
-        section_input(section.sp, s, hdd, thdd, dt, u)
-        step(kp, x, u, y[n])
-        f_prev, f_now = f_now, section_loads(section.sp, y[n])
-        struct[n] = s
-        alpha[n] = u[0]
+    lift, moment = section.loads(y0)
+    f = np.array([lift, moment, lift, moment])
+    loop = coupled_function(type(mdl), typical_advance, typical_loads, engine)
+    loop(kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
     return y, struct, alpha
 
 
@@ -820,14 +846,21 @@ class ElasticSection(Motion):
 
     def inflow(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Free stream ``(U_x, U_y)`` at ``t`` and its rate (linear in time between table rows)."""
+        u0, rate = self.inflow_series(np.array([float(t)]))
+        return u0[0], rate[0]
+
+    def inflow_series(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`inflow` at the times ``t``: arrays ``[n, 2]`` of ``(U_x, U_y)`` and of their rates."""
+        t = np.asarray(t, dtype=float)
+        rate = np.zeros((t.size, 2))
         if self.inflow_table is None:
-            return np.asarray(self.inflow_m_s, dtype=float), np.zeros(2)
+            return np.tile(np.asarray(self.inflow_m_s, dtype=float), (t.size, 1)), rate
         tab = np.asarray(self.inflow_table, dtype=float)
-        u0 = np.array([np.interp(t, tab[:, 0], tab[:, 1]), np.interp(t, tab[:, 0], tab[:, 2])])
-        rate = np.zeros(2)
-        if tab.shape[0] > 1 and tab[0, 0] <= t < tab[-1, 0]:
-            i = int(np.searchsorted(tab[:, 0], t, side="right")) - 1
-            rate = (tab[i + 1, 1:] - tab[i, 1:]) / (tab[i + 1, 0] - tab[i, 0])
+        u0 = np.stack([np.interp(t, tab[:, 0], tab[:, 1]), np.interp(t, tab[:, 0], tab[:, 2])], axis=1)
+        if tab.shape[0] > 1:
+            inside = (tab[0, 0] <= t) & (t < tab[-1, 0])
+            i = np.searchsorted(tab[:, 0], t[inside], side="right") - 1
+            rate[inside] = (tab[i + 1, 1:] - tab[i, 1:]) / (tab[i + 1, 0] - tab[i, 0])[:, None]
         return u0, rate
 
     def modes(self) -> list[dict]:
@@ -972,6 +1005,56 @@ def elastic_loads(sp, gfm, kin, y, gf, extra):
     extra[5] = tau_a
 
 
+# rows of the generalized-loads record of the staggered elastic section: last step, the one before, extrapolated
+(G_NOW, G_PREV, G_NEXT) = range(3)
+
+
+@jit
+def elastic_record(data, n):
+    """Sample ``n`` of the records: state and accelerations at the last loads, the loads, the flow angle."""
+    minv, cc, kk, act, z, gf, acc, extra, kins, struct, loads = (
+        data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[9], data[11], data[12], data[13]
+    )  # fmt: skip
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
+    struct[n, :6] = z
+    struct[n, 6:] = acc
+    loads[n, :6] = extra
+    loads[n, 6:9] = gf[G_NOW]
+    loads[n, 9] = kins[n, K_PHI]
+
+
+@jit
+def elastic_advance(data, t, n, u):
+    """Staggered coupling of the elastic section, structure side (:func:`dynstall.kernels.codegen.coupled_module`,
+    OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two steps
+    (``LD_Input_ExtrapInterp``), the structure advanced by :func:`elastic_rk4` with the loads linear over the step
+    (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with the accelerations at the
+    extrapolated loads.  ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``:
+    the packed constants of :class:`_Elastic`, the state, the loads record (``G_*``), work rows, the free stream
+    and its rate at every sample (``[n, 4]``), and the records."""
+    sp, minv, cc, kk, act, z, gf, acc, flow, kins = (
+        data[0], data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[10], data[11]
+    )  # fmt: skip
+    dt = t[n] - t[n - 1]
+    for i in range(3):
+        gf[G_NEXT, i] = 2.0 * gf[G_NOW, i] - gf[G_PREV, i]
+    z[:] = elastic_rk4(minv, cc, kk, act, z, dt, gf[G_NOW], gf[G_NEXT])
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NEXT], acc)
+    elastic_input_row(sp, z, acc, flow[n, 0:2], flow[n, 2:4], dt, u, kins[n])
+
+
+@jit
+def elastic_loads_record(data, t, n, u, y):
+    """Staggered coupling of the elastic section, load side: the generalized loads of the model's outputs ``y``
+    at ``t[n]`` (:func:`elastic_loads`) into the loads record, and sample ``n`` of the records
+    (:func:`elastic_record`; see :func:`elastic_advance`)."""
+    sp, gfm, gf, extra, kins = data[0], data[5], data[7], data[9], data[11]
+    for i in range(3):
+        gf[G_PREV, i] = gf[G_NOW, i]
+    elastic_loads(sp, gfm, kins[n], y, gf[G_NOW], extra)
+    elastic_record(data, n)
+
+
 class _Elastic:
     """The packed constants of an :class:`ElasticSection` for the compiled helpers (SI, radians)."""
 
@@ -1018,6 +1101,7 @@ def simulate_elastic_section(
         and accelerations ``ddx, ddy, ddth``, the loads ``L, D, M`` (at Q), ``Fx_A, Fy_A, M_A`` (at A),
         ``GFx, GFy, GFM``, ``phi_Q`` [rad]; metadata ``modes`` (:meth:`ElasticSection.modes`).
     """
+    from .kernels.codegen import coupled_function
     from .registry import build_model
 
     if not isinstance(section, ElasticSection):
@@ -1032,7 +1116,6 @@ def simulate_elastic_section(
     )
     cls = type(mdl)
     kp = mdl.kp._replace(chord=float(sec.chord_m))
-    step = cls.step if engine == "numba" else getattr(cls.step, "py_func", cls.step)
     init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
@@ -1042,43 +1125,24 @@ def simulate_elastic_section(
     loads = np.zeros((t.size, 10))
     kins = np.zeros((t.size, 5))
     row = np.empty(7)
-    gf = np.empty(3)
+    gf = np.zeros((3, 3))  # the generalized loads at the last step, the one before, and the extrapolated ones
     extra = np.empty(6)
     acc = np.zeros(3)
     sp, minv, cc, kk, act, gfm = el.sp, el.minv, el.cc, el.kk, el.act, el.gf
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf, extra)
-    elastic_accelerations(minv, cc, kk, act, z, gf, acc)
+    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf, extra)
-    gf_now = gf.copy()
-    gf_prev = gf_now
-
-    def record(i):
-        elastic_accelerations(minv, cc, kk, act, z, gf_now, acc)
-        struct[i, :6] = z
-        struct[i, 6:] = acc
-        loads[i, :6] = extra
-        loads[i, 6:9] = gf_now
-        loads[i, 9] = kins[i, K_PHI]
-
-    record(0)
-    for n in range(1, t.size):
-        dt = t[n] - t[n - 1]
-        gf_next = 2.0 * gf_now - gf_prev  # LD_Input_ExtrapInterp: linear from t - dt and t
-        z = elastic_rk4(minv, cc, kk, act, z, dt, gf_now, gf_next)
-        elastic_accelerations(minv, cc, kk, act, z, gf_next, acc)
-        if sec.inflow_table is not None:
-            u0, u0r = sec.inflow(t[n])
-        elastic_input_row(sp, z, acc, u0, u0r, dt, row, kins[n])
-        step(kp, x, row, y[n])
-        gf_prev = gf_now
-        elastic_loads(sp, gfm, kins[n], y[n], gf, extra)
-        gf_now = gf.copy()
-        record(n)
+    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
+    gf[G_PREV] = gf[G_NOW]
+    flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
+    data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
+    elastic_record(data, 0)
+    loop = coupled_function(cls, elastic_advance, elastic_loads_record, engine)
+    loop(kp, x, row, y, t, data, 1, t.size)
     alpha = kins[:, K_ALPHA]
     speed = kins[:, K_SPEED]
     if not np.all(np.isfinite(y[:, :5])) or not np.all(np.isfinite(struct)):
