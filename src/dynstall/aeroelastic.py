@@ -25,7 +25,9 @@ Coupling:
   iteration (contraction ~ apparent mass / structural mass);
 * **staggered** (discrete-time models, or continuous ones through their compiled step): per time step the structure
   is advanced by RK4 with the aerodynamic loads extrapolated linearly from the last two steps (second-order
-  predictor), then the model's compiled ``step`` is called with the new kinematics.
+  predictor), then the model's ``step`` is called with the new kinematics; the time loop is generated around the
+  model's ``step`` (:func:`dynstall.kernels.codegen.coupled_module`, with :func:`typical_advance` and
+  :func:`typical_loads`), as the time loop of :func:`dynstall.simulate` is.
 
 ``TypicalSection`` is the case-file motion type ``typical-section``; :func:`simulate_section` (called by
 :func:`dynstall.simulate` for it) returns a :class:`~dynstall.results.Result` whose states include ``h`` [m],
@@ -486,8 +488,9 @@ def _staggered(mdl, sec, section, t, engine):
     alpha[0] = section.input_row(s, acc)[0]
     lift, moment = section.loads(y0)
     f = np.array([lift, moment, lift, moment])
-    loop = coupled_function(type(mdl), typical_advance, typical_loads, engine)
-    loop(kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
+    args = (kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
+    loop, _ = coupled_function(type(mdl), typical_advance, typical_loads, engine, args)
+    loop(*args)
     return y, struct, alpha
 
 
@@ -558,8 +561,9 @@ def simulate_section(
     model, polar, parameters, parameter_set :
         As for :func:`dynstall.simulate`.
     section : TypicalSection
-    engine : {"numba", "python"}
-        Engine of the compiled step (staggered coupling).
+    engine : {"numba", "python", "auto"}
+        Engine of the staggered coupling's loop (:func:`dynstall.kernels.codegen.coupled_function`): compiled, or
+        interpreted around the model's plain ``step``; ``auto`` as for :meth:`dynstall.models.base.Model.run`.
     integrator : str, optional
         Monolithic coupling: ``"rk4"`` (default) or a ``solve_ivp`` method.
     coupling : {"auto", "monolithic", "staggered"}
@@ -1091,8 +1095,18 @@ def simulate_elastic_section(
     The coupling is OpenFAST's UA driver's (``UnsteadyAero_Driver.f90``, SimMod 3): at each step the loads from the
     model's outputs at ``t`` and those of the previous step give, by linear extrapolation, the loads at
     ``t + dt``; the structure is advanced by RK4 with the loads linear over the step (``LD_RK4``); then the model's
-    compiled ``step`` is called with the kinematics at ``t + dt`` (explicit, no iteration).  The accelerations for
-    the rates in the input row come from the structure at the extrapolated loads.
+    ``step`` is called with the kinematics at ``t + dt`` (explicit, no iteration).  The accelerations for
+    the rates in the input row come from the structure at the extrapolated loads.  The time loop is the generated
+    coupled loop of the model (:func:`dynstall.kernels.codegen.coupled_module`, with :func:`elastic_advance` and
+    :func:`elastic_loads_record`).
+
+    Parameters
+    ----------
+    model, polar, parameters, parameter_set :
+        As for :func:`dynstall.simulate`.
+    section : ElasticSection
+    engine : {"numba", "python", "auto"}
+        As for :func:`simulate_section`; ``metadata["engine"]`` says which ran.
 
     Returns
     -------
@@ -1116,7 +1130,6 @@ def simulate_elastic_section(
     )
     cls = type(mdl)
     kp = mdl.kp._replace(chord=float(sec.chord_m))
-    init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
     x = np.zeros(mdl.n_states)
@@ -1129,6 +1142,11 @@ def simulate_elastic_section(
     extra = np.empty(6)
     acc = np.zeros(3)
     sp, minv, cc, kk, act, gfm = el.sp, el.minv, el.cc, el.kk, el.act, el.gf
+    flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
+    data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
+    args = (kp, x, row, y, t, data, 1, t.size)
+    loop, engine = coupled_function(cls, elastic_advance, elastic_loads_record, engine, args)
+    init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
@@ -1138,11 +1156,8 @@ def simulate_elastic_section(
     init(kp, x, row, y[0])
     elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
     gf[G_PREV] = gf[G_NOW]
-    flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
-    data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
     elastic_record(data, 0)
-    loop = coupled_function(cls, elastic_advance, elastic_loads_record, engine)
-    loop(kp, x, row, y, t, data, 1, t.size)
+    loop(*args)
     alpha = kins[:, K_ALPHA]
     speed = kins[:, K_SPEED]
     if not np.all(np.isfinite(y[:, :5])) or not np.all(np.isfinite(struct)):
