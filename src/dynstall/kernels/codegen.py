@@ -431,6 +431,17 @@ def render_harness(model_cls) -> str:
     )
 
 
+def plain_run_loop(step):
+    """The harness's ``run_loop`` (see :func:`harness_module`) as plain Python around ``step``: the loop of the
+    interpreted engines (``Model.run``, :func:`coupled_function`)."""
+
+    def run_loop(kp, x, u, y):
+        for n in range(u.shape[0]):
+            step(kp, x, u[n], y[n])
+
+    return run_loop
+
+
 def harness_module(model_cls):
     """The generated harness module of ``model_cls`` (generated on first use, then kept for the process).
 
@@ -472,7 +483,7 @@ Sources key: {key}
 """
 
 from dynstall.numerics import jit
-from {step_mod} import {step_name} as _step
+from {harness_mod} import run_loop as _run
 from {advance_mod} import {advance_name} as _advance
 from {loads_mod} import {loads_name} as _loads
 
@@ -480,10 +491,12 @@ from {loads_mod} import {loads_name} as _loads
 @jit
 def coupled_loop(kp, x, u, y, t, data, first, last):
     """Samples first to last - 1: the structure advances to t[n] and fills the model's input row u (_advance),
-    the model steps into y[n] (_step), and its outputs give the structure's loads (_loads)."""
+    the model steps into y[n] (_run: the time loop of Model.run over that one row), and its outputs give the
+    structure's loads (_loads)."""
+    rows = u.reshape((1, u.shape[0]))
     for n in range(first, last):
         _advance(data, t, n, u)
-        _step(kp, x, u, y[n])
+        _run(kp, x, rows, y[n : n + 1])
         _loads(data, t, n, u, y[n])
 '''
 
@@ -493,20 +506,20 @@ def render_coupled(model_cls, advance, loads) -> str:
     ``loads`` (see :func:`coupled_module`)."""
     import numba
 
-    step_mod, step_name = _function_path(model_cls.step, "step", model_cls.name)
+    harness = harness_module(model_cls).__name__  # its name carries the hash of the model's sources
     advance_mod, advance_name = _function_path(advance, "the structure's advance", model_cls.name)
     loads_mod, loads_name = _function_path(loads, "the structure's loads", model_cls.name)
-    here = Path(__file__).resolve().parent
-    files = set(_dependency_files([model_cls.step, advance, loads]))
-    files.update((here / "codegen.py", here.parent / "models" / "base.py"))
-    h = hashlib.sha1(repr((COUPLED_VERSION, numba.__version__, sys.version_info[:2])).encode())
+    files = set(_dependency_files([advance, loads]))
+    files.add(Path(__file__).resolve())
+    h = hashlib.sha1(repr((COUPLED_VERSION, harness, numba.__version__, sys.version_info[:2])).encode())
     for f in sorted(Path(f).resolve() for f in files):
         h.update(f.name.encode())
         h.update(f.read_bytes())
+    step_mod, step_name = _function_path(model_cls.step, "step", model_cls.name)
     return _COUPLED.format(
         model=f"{step_mod}.{step_name}", structure=f"{advance_mod}.{advance_name}", key=h.hexdigest()[:20],
-        step_mod=step_mod, step_name=step_name, advance_mod=advance_mod, advance_name=advance_name,
-        loads_mod=loads_mod, loads_name=loads_name,
+        harness_mod=harness, advance_mod=advance_mod, advance_name=advance_name, loads_mod=loads_mod,
+        loads_name=loads_name,
     )  # fmt: skip
 
 
@@ -518,12 +531,14 @@ def coupled_module(model_cls, advance, loads):
     then kept for the process): ``coupled_loop(kp, x, u, y, t, data, first, last)``.
 
     For every sample ``n`` from ``first`` to ``last - 1`` it calls ``advance(data, t, n, u)`` (the structure over
-    the step to ``t[n]``, writing the model's input row ``u``), the model's ``step(kp, x, u, y[n])`` and
+    the step to ``t[n]``, writing the model's input row ``u``), the model's step on that row into ``y[n]`` and
     ``loads(data, t, n, u, y[n])`` (the structure's loads from the outputs, and whatever it records); ``data`` is
     the structure's own (a tuple of arrays), so one template serves every structure
-    (:mod:`dynstall.aeroelastic`).  Like the harness (:func:`harness_module`) it is a file in the private cache
-    folder, so that numba caches the loop on disk, named by the hash of every source file it compiles: the
-    model's step, the structure's functions and what they call.
+    (:mod:`dynstall.aeroelastic`).  The step is the harness's ``run_loop`` over the one row (the time loop of
+    ``Model.run``, with the same argument types): the model's step is compiled once, for ``simulate`` and the
+    coupled loops alike, instead of once more inlined into each coupled loop.  Like the harness it is a file in
+    the private cache folder, so that numba caches the loop on disk, named by the hash of the harness's name and
+    of the source files of the structure's functions and what they call.
     """
     key = (_kernel_identity(model_cls), _function_path(advance, "advance", model_cls.name),
            _function_path(loads, "loads", model_cls.name))  # fmt: skip
@@ -543,9 +558,9 @@ def coupled_function(model_cls, advance, loads, engine: str = "numba", args: tup
     ``"python"``).
 
     ``"numba"``: the compiled loop; ``"python"``: the same loop interpreted with the model's plain ``step`` (its
-    ``py_func``; the structure's functions and the numerical helpers compiled), as ``Model.run`` runs the python
-    engine; ``"auto"``: as for ``Model.run``, the compiled loop unless it is not compiled yet (not in numba's disk
-    cache for the arguments ``args``) and the run has at most
+    ``py_func``, through :func:`plain_run_loop`; the structure's functions and the numerical helpers compiled), as
+    ``Model.run`` runs the python engine; ``"auto"``: as for ``Model.run``, the compiled loop unless it is not
+    compiled yet (not in numba's disk cache for the arguments ``args``) and the run has at most
     :data:`~dynstall.models.base.AUTO_INTERPRETED_STEPS` steps (``args[4]`` is the time grid).
     """
     from ..models.base import AUTO_INTERPRETED_STEPS
@@ -561,7 +576,7 @@ def coupled_function(model_cls, advance, loads, engine: str = "numba", args: tup
         raise SimulationError(f"engine must be 'numba', 'python' or 'auto', got {engine!r}")
     py = getattr(loop, "py_func", loop)
     scope = dict(py.__globals__)
-    scope["_step"] = getattr(model_cls.step, "py_func", model_cls.step)
+    scope["_run"] = plain_run_loop(getattr(model_cls.step, "py_func", model_cls.step))
     return types.FunctionType(py.__code__, scope, py.__name__), engine
 
 

@@ -55,7 +55,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..errors import ParameterError, SimulationError, closest
-from ..kernels.codegen import GeneratedFunction, defined_function  # noqa: F401 - defined_function re-exported
+from ..kernels.codegen import GeneratedFunction, defined_function, plain_run_loop  # noqa: F401 (defined_function re-exported)
 from ..numerics import interpreted, is_compiled
 
 if sys.version_info >= (3, 11):
@@ -596,11 +596,7 @@ class Model:
                 step = getattr(cls.step, "py_func", cls.step)
             else:
                 init, step = interpreted(cls.init), interpreted(cls.step)
-
-            def loop(kp, x, u_chunk, y_chunk):
-                for i in range(u_chunk.shape[0]):
-                    step(kp, x, u_chunk[i], y_chunk[i])
-
+            loop = plain_run_loop(step)
         else:
             raise ValueError(f"engine must be 'numba', 'python' or 'auto', got {engine!r}")
         ran = "numba" if engine == "numba" else "python"
