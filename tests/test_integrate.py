@@ -2,12 +2,14 @@
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
 from dynstall import SinusoidalPitch, simulate
 from dynstall.errors import SimulationError
 from dynstall.integrate import HybridSystem, input_at, integrate_model, solve
+from dynstall.numerics import rk4_step
 from dynstall.simulate import build_model, inputs_from_kinematics
 
 
@@ -169,3 +171,50 @@ def test_case_integrator_and_parameters_apply_to_the_case_model_only(tmp_path):
     assert other.metadata["parameters"]["tf"] == 3.5 and other.metadata["parameters"]["tp"] != 2.2
     with pytest.raises(SimulationError, match="integrator"):  # an explicit integrator is still checked
         case.run(model="beddoes-leishman", engine="python", integrator="rk4")
+
+
+# ----------------------------------------------------------------------------- the one compiled RK4 (numerics.rk4_step)
+@numba.njit
+def _linear_rhs(p, x, f, dx):
+    """``x0' = p[0] x0 + f[0]``, ``x1' = x0`` (a linear system with an input)."""
+    dx[0] = p[0] * x[0] + f[0]
+    dx[1] = x[0]
+
+
+def test_rk4_step_is_the_fourth_order_taylor_polynomial_of_a_linear_system():
+    """For ``x' = lambda x`` one classical RK4 step multiplies by ``1 + z + z^2/2 + z^3/6 + z^4/24``, ``z = lambda h``
+    (its stability function); the second state, not advanced (``n_adv = 1``), is left as it was."""
+    lam, h = -3.0, 0.2
+    z = lam * h
+    x = np.array([1.5, 7.0])
+    zero = np.zeros(1)
+    rk4_step(_linear_rhs, np.array([lam]), x, h, zero, zero, zero, 1)
+    assert x[0] == pytest.approx(1.5 * (1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24), rel=1e-15)
+    assert x[1] == 7.0
+
+
+def test_rk4_step_integrates_an_input_linear_in_time_exactly_and_converges_at_fourth_order():
+    """With ``lambda = 0`` the step is Simpson's rule on the input: exact for ``f`` linear over the step.  With
+    ``lambda != 0`` and ``f(t) = sin t`` the error at ``t = 1`` falls 16-fold per halving of the step (order 4),
+    against the closed form ``x(t) = (1 + 1/(lambda^2 + 1)) e^{lambda t} - (lambda sin t + cos t)/(lambda^2 + 1)``
+    of ``x(0) = 1``."""
+    x = np.array([0.25, 0.0])
+    rk4_step(_linear_rhs, np.array([0.0]), x, 0.4, np.array([1.0]), np.array([2.0]), np.array([3.0]), 2)
+    assert x[0] == pytest.approx(0.25 + 0.4 * 2.0, rel=1e-15)  # integral of 1 + 5 t over [0, 0.4]
+
+    lam = -2.0
+
+    def exact(t):  # x' = lam x + sin t, x(0) = 1
+        a = (-lam * math.sin(t) - math.cos(t)) / (lam * lam + 1.0)
+        return (1.0 - (-1.0) / (lam * lam + 1.0)) * math.exp(lam * t) + a
+
+    errors = []
+    for n in (10, 20, 40):
+        h = 1.0 / n
+        x = np.array([1.0, 0.0])
+        for k in range(n):
+            t0 = k * h
+            f = [np.array([math.sin(t0 + s * h)]) for s in (0.0, 0.5, 1.0)]
+            rk4_step(_linear_rhs, np.array([lam]), x, h, f[0], f[1], f[2], 2)
+        errors.append(abs(x[0] - exact(1.0)))
+    assert 14.0 < errors[0] / errors[1] < 18.0 and 14.0 < errors[1] / errors[2] < 18.0

@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import MotionError, SimulationError
 from .motion import DEG, SPEED_OF_SOUND, Motion, _check_positive, _speed_and_mach
-from .numerics import jit
+from .numerics import jit, rk4_step
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import Result
@@ -419,45 +419,34 @@ def _initial(mdl, sec: TypicalSection, section: _Section):
 
 
 @jit
-def _structure_deriv(sp, z, w, f0l, f0m, f1l, f1m, out):
-    hdd, thdd = section_accelerations(sp, z, (1.0 - w) * f0l + w * f1l, (1.0 - w) * f0m + w * f1m)
+def _structure_deriv(sp, z, f, out):
+    """``z' = (h_dot, theta_dot, h_dd, theta_dd)`` of the structure alone under the loads ``f = (lift, moment)``."""
+    hdd, thdd = section_accelerations(sp, z, f[0], f[1])
     out[0] = z[2]
     out[1] = z[3]
     out[2] = hdd
     out[3] = thdd
 
 
-@jit
-def structure_rk4(sp, z, dt, f0l, f0m, f1l, f1m):
-    """RK4 over ``dt`` of the structure alone with loads linear in time from ``(f0l, f0m)`` to ``(f1l, f1m)``."""
-    k1 = np.empty(4)
-    k2 = np.empty(4)
-    k3 = np.empty(4)
-    k4 = np.empty(4)
-    _structure_deriv(sp, z, 0.0, f0l, f0m, f1l, f1m, k1)
-    _structure_deriv(sp, z + 0.5 * dt * k1, 0.5, f0l, f0m, f1l, f1m, k2)
-    _structure_deriv(sp, z + 0.5 * dt * k2, 0.5, f0l, f0m, f1l, f1m, k3)
-    _structure_deriv(sp, z + dt * k3, 1.0, f0l, f0m, f1l, f1m, k4)
-    return z + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-
-
-# loads record of the staggered typical section: (lift, moment) at the last step and the one before
-(F_L, F_M, F_L_PREV, F_M_PREV) = range(4)
+# rows of the loads record of the staggered typical section (lift, moment): the last step, the one before, the
+# extrapolation to the end of the step, and the middle of the step
+(F_NOW, F_PREV, F_NEXT, F_MID) = range(4)
 
 
 @jit
 def typical_advance(data, t, n, u):
     """Staggered coupling, structure side (:func:`dynstall.kernels.codegen.coupled_module`): the loads at ``t[n]``
-    extrapolated linearly from the last two steps, the structure advanced to ``t[n]`` by :func:`structure_rk4`
-    with the loads linear over the step, and the model's input row ``u`` from its state and the accelerations at
-    the extrapolated loads.  ``data = (sp, z, f, struct, alpha)``: section constants, structural state, loads
-    record (``F_*``), and the records of the state and the angle."""
+    extrapolated linearly from the last two steps, the structure advanced to ``t[n]`` by RK4
+    (:func:`dynstall.numerics.rk4_step`) with the loads linear over the step, and the model's input row ``u`` from
+    its state and the accelerations at the extrapolated loads.  ``data = (sp, z, f, struct, alpha)``: section
+    constants, structural state, loads record (rows ``F_*``), and the records of the state and the angle."""
     sp, z, f = data[0], data[1], data[2]
     dt = t[n] - t[n - 1]
-    next_l = 2.0 * f[F_L] - f[F_L_PREV]
-    next_m = 2.0 * f[F_M] - f[F_M_PREV]
-    z[:] = structure_rk4(sp, z, dt, f[F_L], f[F_M], next_l, next_m)
-    hdd, thdd = section_accelerations(sp, z, next_l, next_m)
+    for i in range(2):
+        f[F_NEXT, i] = 2.0 * f[F_NOW, i] - f[F_PREV, i]
+        f[F_MID, i] = 0.5 * f[F_NOW, i] + 0.5 * f[F_NEXT, i]
+    rk4_step(_structure_deriv, sp, z, dt, f[F_NOW], f[F_MID], f[F_NEXT], 4)
+    hdd, thdd = section_accelerations(sp, z, f[F_NEXT, 0], f[F_NEXT, 1])
     section_input(sp, z, hdd, thdd, dt, u)
 
 
@@ -467,10 +456,10 @@ def typical_loads(data, t, n, u, y):
     record, and the structural state and the angle into their records (see :func:`typical_advance`)."""
     sp, z, f, struct, alpha = data
     lift, moment = section_loads(sp, y)
-    f[F_L_PREV] = f[F_L]
-    f[F_M_PREV] = f[F_M]
-    f[F_L] = lift
-    f[F_M] = moment
+    f[F_PREV, 0] = f[F_NOW, 0]
+    f[F_PREV, 1] = f[F_NOW, 1]
+    f[F_NOW, 0] = lift
+    f[F_NOW, 1] = moment
     struct[n] = z
     alpha[n] = u[0]
 
@@ -486,8 +475,8 @@ def _staggered(mdl, sec, section, t, engine):
     struct[0] = s
     alpha = np.zeros(t.size)
     alpha[0] = section.input_row(s, acc)[0]
-    lift, moment = section.loads(y0)
-    f = np.array([lift, moment, lift, moment])
+    f = np.zeros((4, 2))
+    f[F_NOW] = f[F_PREV] = section.loads(y0)
     args = (kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
     loop, _ = coupled_function(type(mdl), typical_advance, typical_loads, engine, args)
     loop(*args)
@@ -925,27 +914,15 @@ def elastic_accelerations(minv, cc, kk, act, z, gf, out):
 
 
 @jit
-def _elastic_deriv(minv, cc, kk, act, z, gf, out):
+def _elastic_deriv(p, z, gf, out):
+    """``z' = (q', q'')`` under the generalized loads ``gf``, zero for the inactive degrees of freedom
+    (``LD_CalcContStateDeriv``); ``p = (M^-1, C, K, active)``."""
+    minv, cc, kk, act = p
     acc = np.empty(3)
     elastic_accelerations(minv, cc, kk, act, z, gf, acc)
     for i in range(3):
         out[i] = z[3 + i] * act[i]
         out[3 + i] = acc[i]
-
-
-@jit
-def elastic_rk4(minv, cc, kk, act, z, dt, gf0, gf1):
-    """RK4 over ``dt`` with the generalized loads linear in time from ``gf0`` to ``gf1`` (``LD_RK4``)."""
-    gm = 0.5 * (gf0 + gf1)
-    k1 = np.empty(6)
-    k2 = np.empty(6)
-    k3 = np.empty(6)
-    k4 = np.empty(6)
-    _elastic_deriv(minv, cc, kk, act, z, gf0, k1)
-    _elastic_deriv(minv, cc, kk, act, z + 0.5 * dt * k1, gm, k2)
-    _elastic_deriv(minv, cc, kk, act, z + 0.5 * dt * k2, gm, k3)
-    _elastic_deriv(minv, cc, kk, act, z + dt * k3, gf1, k4)
-    return z + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 @jit
@@ -1009,8 +986,9 @@ def elastic_loads(sp, gfm, kin, y, gf, extra):
     extra[5] = tau_a
 
 
-# rows of the generalized-loads record of the staggered elastic section: last step, the one before, extrapolated
-(G_NOW, G_PREV, G_NEXT) = range(3)
+# rows of the generalized-loads record of the staggered elastic section: the last step, the one before, the
+# extrapolation to the end of the step, and the middle of the step
+(G_NOW, G_PREV, G_NEXT, G_MID) = range(4)
 
 
 @jit
@@ -1030,19 +1008,21 @@ def elastic_record(data, n):
 @jit
 def elastic_advance(data, t, n, u):
     """Staggered coupling of the elastic section, structure side (:func:`dynstall.kernels.codegen.coupled_module`,
-    OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two steps
-    (``LD_Input_ExtrapInterp``), the structure advanced by :func:`elastic_rk4` with the loads linear over the step
-    (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with the accelerations at the
-    extrapolated loads.  ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``:
-    the packed constants of :class:`_Elastic`, the state, the loads record (``G_*``), work rows, the free stream
-    and its rate at every sample (``[n, 4]``), and the records."""
+    OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two
+    steps (``LD_Input_ExtrapInterp``), the structure advanced by RK4 (:func:`dynstall.numerics.rk4_step`) with the
+    loads linear over the step (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with
+    the accelerations at the extrapolated loads.
+    ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``: the packed constants
+    of :class:`_Elastic`, the state, the loads record (rows ``G_*``), work rows, the free stream and its rate at
+    every sample (``[n, 4]``), and the records."""
     sp, minv, cc, kk, act, z, gf, acc, flow, kins = (
         data[0], data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[10], data[11]
     )  # fmt: skip
     dt = t[n] - t[n - 1]
     for i in range(3):
         gf[G_NEXT, i] = 2.0 * gf[G_NOW, i] - gf[G_PREV, i]
-    z[:] = elastic_rk4(minv, cc, kk, act, z, dt, gf[G_NOW], gf[G_NEXT])
+        gf[G_MID, i] = 0.5 * (gf[G_NOW, i] + gf[G_NEXT, i])
+    rk4_step(_elastic_deriv, (minv, cc, kk, act), z, dt, gf[G_NOW], gf[G_MID], gf[G_NEXT], 6)  # LD_RK4
     elastic_accelerations(minv, cc, kk, act, z, gf[G_NEXT], acc)
     elastic_input_row(sp, z, acc, flow[n, 0:2], flow[n, 2:4], dt, u, kins[n])
 
@@ -1138,7 +1118,7 @@ def simulate_elastic_section(
     loads = np.zeros((t.size, 10))
     kins = np.zeros((t.size, 5))
     row = np.empty(7)
-    gf = np.zeros((3, 3))  # the generalized loads at the last step, the one before, and the extrapolated ones
+    gf = np.zeros((4, 3))  # the generalized loads record (rows G_*)
     extra = np.empty(6)
     acc = np.zeros(3)
     sp, minv, cc, kk, act, gfm = el.sp, el.minv, el.cc, el.kk, el.act, el.gf

@@ -285,6 +285,15 @@ def solve(
 
 # ----------------------------------------------------------------------------- fixed-step RK4 with switches
 def _rk4(system: HybridSystem, t0: float, x: np.ndarray, h: float, k1: np.ndarray | None = None) -> np.ndarray:
+    """One classical RK4 step of a :class:`HybridSystem` from ``t0`` over ``h`` (``k1``: its derivative at the start,
+    when known).
+
+    The Python twin of the compiled :func:`dynstall.numerics.rk4_step`, with the same stages and the same
+    operation order (``x + (h/6)(k1 + 2 k2 + 2 k3 + k4)``): a hybrid system's ``deriv`` is any Python callable
+    (the coupled section's fixed-point iteration of the apparent-mass loads, a model's ``rhs`` through the input
+    interpolation), which compiled code cannot call, and the switch location needs the state after partial
+    steps.
+    """
     if k1 is None:
         k1 = system.deriv(t0, x)
     k2 = system.deriv(t0 + 0.5 * h, x + 0.5 * h * k1)

@@ -162,6 +162,52 @@ def mach_weight(grid: np.ndarray, mach: float):
 
 
 @jit
+def rk4_stage(x, k, h, out, n):
+    """``out[:n] = x[:n] + h k[:n]``: the state of a stage of the classical Runge–Kutta method (:func:`rk4_step`)."""
+    for i in range(n):
+        out[i] = x[i] + h * k[i]
+
+
+@jit
+def rk4_combine(x, k1, k2, k3, k4, h, n):
+    """``x[:n] += (h / 6) (k1 + 2 k2 + 2 k3 + k4)``: the update of the classical Runge–Kutta method
+    (:func:`rk4_step`)."""
+    for i in range(n):
+        x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@jit
+def rk4_step(deriv, p, x, h, f0, fm, f1, n_adv):
+    """One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place.
+
+    ``deriv(p, x, f, dx)`` writes ``F`` into ``dx`` (``p``: its constants); the input ``f`` is ``f0`` at the start
+    of the step, ``fm`` at its middle and ``f1`` at its end.  Stages (Kutta 1901; Hairer, Nørsett & Wanner 1993,
+    *Solving Ordinary Differential Equations I*, Sec. II.1, Table 1.2, "the" Runge–Kutta method)::
+
+        k1 = F(x, f0)    k2 = F(x + h k1 / 2, fm)    k3 = F(x + h k2 / 2, fm)    k4 = F(x + h k3, f1)
+        x <- x + (h / 6) (k1 + 2 k2 + 2 k3 + k4)
+
+    Only the first ``n_adv`` states are updated (the others are the caller's: stored inputs, discrete states).
+    The one compiled RK4 of the package: the rotorcraft models' steps (:mod:`dynstall.models._rotorcraft`,
+    :mod:`dynstall.models.onera`) and the structures of :mod:`dynstall.aeroelastic` take their steps with it.
+    """
+    n = x.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    deriv(p, x, f0, k1)
+    rk4_stage(x, k1, 0.5 * h, tmp, n)
+    deriv(p, tmp, fm, k2)
+    rk4_stage(x, k2, 0.5 * h, tmp, n)
+    deriv(p, tmp, fm, k3)
+    rk4_stage(x, k3, h, tmp, n)
+    deriv(p, tmp, f1, k4)
+    rk4_combine(x, k1, k2, k3, k4, h, n_adv)
+
+
+@jit
 def lerp(values: np.ndarray, i: int, w: float) -> float:
     """Value of a per-Mach array at the weight from :func:`mach_weight`."""
     if w == 0.0:

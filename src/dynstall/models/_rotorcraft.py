@@ -9,7 +9,8 @@
   same quantities as the attached part of :mod:`dynstall.models.beddoes_leishman` (whose step is one
   monolithic function and cannot be called piecewise); the choices are the same (0.75 factor on K_alpha and
   K_q, plus sign of the impulsive pitch-rate normal force, ``K_qM`` not squared).
-* The RK4 stage arithmetic of the continuous models' fixed-step integrators.
+* The RK4 step with inputs linear over the step (:func:`rk4_input_step`, on the one compiled RK4,
+  :func:`dynstall.numerics.rk4_step`) of the models whose states follow one right-hand side.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
-from ..numerics import deficiency, interp2, jit, wrap_pi
+from ..numerics import deficiency, interp2, jit, rk4_step, wrap_pi
 from .base import U_ALPHA, U_DT, Parameters, param
 
 DEG = math.pi / 180.0
@@ -171,21 +172,7 @@ def beddoes_attached(kp, x, o, alpha, adot, q, qdot, mach, ds, c_over_v, first, 
     return alpha_e, cni, cmc_q + cmi_a + cmi_q
 
 
-# ----------------------------------------------------------------------------- RK4 arithmetic
-@jit
-def rk4_stage(x, k, h, out, n):
-    """``out[:n] = x[:n] + h k[:n]`` (one Runge–Kutta stage state)."""
-    for i in range(n):
-        out[i] = x[i] + h * k[i]
-
-
-@jit
-def rk4_combine(x, k1, k2, k3, k4, dt, n):
-    """``x[:n] += dt (k1 + 2 k2 + 2 k3 + k4) / 6`` (classical fourth-order Runge–Kutta update)."""
-    for i in range(n):
-        x[i] += dt * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
-
-
+# ----------------------------------------------------------------------------- RK4 with inputs linear over the step
 @jit
 def lerp_row(u0, u1, w, out):
     """``out = (1 - w) u0 + w u1`` (input row interpolated within a step)."""
@@ -197,23 +184,10 @@ def lerp_row(u0, u1, w, out):
 def rk4_input_step(rhs, kp, x, u, s_u0, n_dyn):
     """One classical RK4 step of ``rhs(kp, x, u, dx)`` over ``u``'s ``dt``, from the input row stored at
     ``x[s_u0:s_u0 + 7]`` to ``u`` (inputs linear over the step; the angle interpolated across +-180 deg the short way);
-    the first ``n_dyn`` states advance.  The one RK4 of the models whose states all follow one right-hand side."""
-    dt = u[U_DT]
-    n = x.shape[0]
+    the first ``n_dyn`` states advance (:func:`dynstall.numerics.rk4_step`).  The step of the models whose states
+    all follow one right-hand side."""
     u0 = x[s_u0 : s_u0 + 7].copy()
     u0[U_ALPHA] = u[U_ALPHA] - wrap_pi(u[U_ALPHA] - u0[U_ALPHA])
     um = np.empty(7)
     lerp_row(u0, u, 0.5, um)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    rhs(kp, x, u0, k1)
-    rk4_stage(x, k1, 0.5 * dt, tmp, n)
-    rhs(kp, tmp, um, k2)
-    rk4_stage(x, k2, 0.5 * dt, tmp, n)
-    rhs(kp, tmp, um, k3)
-    rk4_stage(x, k3, dt, tmp, n)
-    rhs(kp, tmp, u, k4)
-    rk4_combine(x, k1, k2, k3, k4, dt, n_dyn)
+    rk4_step(rhs, kp, x, u[U_DT], u0, um, u, n_dyn)

@@ -68,14 +68,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..numerics import blend_weight, deficiency, jit, lerp, mach_weight, wrap_pi
+from ..numerics import blend_weight, deficiency, jit, lerp, mach_weight, rk4_step, wrap_pi
 from ._rotorcraft import (
     cm_slope,
     lerp_row,
     per_mach,
     project,
-    rk4_combine,
-    rk4_stage,
     static_tables,
     table_at,
     table_slope_at,
@@ -322,6 +320,13 @@ def onera_rhs(kp, x, u, dx):
 
 
 @jit
+def _step_rhs(kp, x, u, dx):
+    """The right-hand side the step integrates: :func:`onera_rhs`, without the BH lags for the BH variant (the step
+    updates them exactly, :func:`_bh_lags`)."""
+    _rhs(kp, x, u, dx, kp.variant == VARIANT_BH)
+
+
+@jit
 def _rhs(kp, x, u, dx, split):
     """:func:`onera_rhs`; with ``split`` the BH lags (``alpha_f``, ``f''``) are left out (the step updates them
     exactly beforehand, :func:`_bh_lags`) and their derivatives are zero."""
@@ -548,21 +553,16 @@ def onera_step(kp, x, u, y):
     if dt <= 0.0:
         onera_init(kp, x, u, y)
         return
-    n = x.shape[0]
     u0 = x[S_U0 : S_U0 + 7].copy()
     u0[U_ALPHA] = u[U_ALPHA] - wrap_pi(u[U_ALPHA] - u0[U_ALPHA])  # interpolate across +-180 deg the short way
     um = np.empty(7)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
     ua = np.empty(7)
     ub = np.empty(7)
     split = kp.variant == VARIANT_BH
     if split:
         _bh_lags(kp, x, u0, u)
-    # sub-steps so that the RK4 stays inside its stability region whatever the step (|lambda| h <= 2)
+    # sub-steps so that the RK4 stays inside its stability region whatever the step (|lambda| h <= 2); the inputs
+    # at a sub-step's start, middle and end interpolated from the step's ends
     ds = (max(u0[U_SPEED], SPEED_FLOOR) + max(u[U_SPEED], SPEED_FLOOR)) * dt / kp.chord
     n_sub = max(1, int(math.ceil(ds * kp.rate_max / 2.0)))
     h = dt / n_sub
@@ -570,14 +570,7 @@ def onera_step(kp, x, u, y):
         lerp_row(u0, u, k / n_sub, ua)
         lerp_row(u0, u, (k + 0.5) / n_sub, um)
         lerp_row(u0, u, (k + 1.0) / n_sub, ub)
-        _rhs(kp, x, ua, k1, split)
-        rk4_stage(x, k1, 0.5 * h, tmp, n)
-        _rhs(kp, tmp, um, k2, split)
-        rk4_stage(x, k2, 0.5 * h, tmp, n)
-        _rhs(kp, tmp, um, k3, split)
-        rk4_stage(x, k3, h, tmp, n)
-        _rhs(kp, tmp, ub, k4, split)
-        rk4_combine(x, k1, k2, k3, k4, h, N_DYN)
+        rk4_step(_step_rhs, kp, x, h, ua, um, ub, N_DYN)
     x[S_AD] = wrap_pi(x[S_AD])
     if split:
         _bh_discrete(kp, x, u)
