@@ -464,9 +464,22 @@ def typical_loads(data, t, n, u, y):
     alpha[n] = u[0]
 
 
-def _staggered(mdl, sec, section, t, engine):
-    from .kernels.codegen import coupled_function
+def _coupled_loop(cls, advance, loads, engine: str, args: tuple):
+    """The staggered coupled loop of model class ``cls`` with a structure's ``advance`` and ``loads``
+    (:func:`dynstall.kernels.codegen.coupled_function`) and the engine that runs it: ``"auto"`` is resolved as
+    :meth:`dynstall.models.base.Model.run` resolves it, the compiled loop unless it is not compiled yet (for the
+    arguments ``args``) and the run (time grid ``args[4]``) has at most ``AUTO_INTERPRETED_STEPS`` steps."""
+    from .kernels.codegen import coupled_function, coupled_module
+    from .models.base import AUTO_INTERPRETED_STEPS
+    from .numerics import is_compiled
 
+    if engine == "auto":
+        loop = coupled_module(cls, advance, loads).coupled_loop
+        engine = "numba" if args[4].shape[0] > AUTO_INTERPRETED_STEPS or is_compiled(loop, args) else "python"
+    return coupled_function(cls, advance, loads, engine), engine
+
+
+def _staggered(mdl, sec, section, t, engine):
     s, kp, x, y0, acc = _initial(mdl, sec, section)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
@@ -478,7 +491,7 @@ def _staggered(mdl, sec, section, t, engine):
     f = np.zeros((4, 2))
     f[F_NOW] = f[F_PREV] = section.loads(y0)
     args = (kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
-    loop, _ = coupled_function(type(mdl), typical_advance, typical_loads, engine, args)
+    loop, _ = _coupled_loop(type(mdl), typical_advance, typical_loads, engine, args)
     loop(*args)
     return y, struct, alpha
 
@@ -552,7 +565,8 @@ def simulate_section(
     section : TypicalSection
     engine : {"numba", "python", "auto"}
         Engine of the staggered coupling's loop (:func:`dynstall.kernels.codegen.coupled_function`): compiled, or
-        interpreted around the model's plain ``step``; ``auto`` as for :meth:`dynstall.models.base.Model.run`.
+        interpreted around the model's plain ``step``; ``auto`` as for :meth:`dynstall.models.base.Model.run`
+        (:func:`_coupled_loop`).
     integrator : str, optional
         Monolithic coupling: ``"rk4"`` (default) or a ``solve_ivp`` method.
     coupling : {"auto", "monolithic", "staggered"}
@@ -1095,7 +1109,6 @@ def simulate_elastic_section(
         and accelerations ``ddx, ddy, ddth``, the loads ``L, D, M`` (at Q), ``Fx_A, Fy_A, M_A`` (at A),
         ``GFx, GFy, GFM``, ``phi_Q`` [rad]; metadata ``modes`` (:meth:`ElasticSection.modes`).
     """
-    from .kernels.codegen import coupled_function
     from .registry import build_model
 
     if not isinstance(section, ElasticSection):
@@ -1125,7 +1138,7 @@ def simulate_elastic_section(
     flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
     data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
     args = (kp, x, row, y, t, data, 1, t.size)
-    loop, engine = coupled_function(cls, elastic_advance, elastic_loads_record, engine, args)
+    loop, engine = _coupled_loop(cls, elastic_advance, elastic_loads_record, engine, args)
     init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])

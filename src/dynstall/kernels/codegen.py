@@ -553,31 +553,19 @@ def coupled_module(model_cls, advance, loads):
     return mod
 
 
-def coupled_function(model_cls, advance, loads, engine: str = "numba", args: tuple | None = None):
-    """The coupled loop of :func:`coupled_module` for an engine, and the engine that runs it (``"numba"`` or
-    ``"python"``).
-
-    ``"numba"``: the compiled loop; ``"python"``: the same loop interpreted with the model's plain ``step`` (its
-    ``py_func``, through :func:`plain_run_loop`; the structure's functions and the numerical helpers compiled), as
-    ``Model.run`` runs the python engine; ``"auto"``: as for ``Model.run``, the compiled loop unless it is not
-    compiled yet (not in numba's disk cache for the arguments ``args``) and the run has at most
-    :data:`~dynstall.models.base.AUTO_INTERPRETED_STEPS` steps (``args[4]`` is the time grid).
-    """
-    from ..models.base import AUTO_INTERPRETED_STEPS
-    from ..numerics import is_compiled
-
+def coupled_function(model_cls, advance, loads, engine: str = "numba"):
+    """The coupled loop of :func:`coupled_module` for an engine: ``"numba"`` the compiled loop, ``"python"`` the
+    same loop interpreted with the model's plain ``step`` (its ``py_func``, through :func:`plain_run_loop`; the
+    structure's functions and the numerical helpers compiled), as ``Model.run`` runs the python engine."""
     loop = coupled_module(model_cls, advance, loads).coupled_loop
-    if engine == "auto":
-        long_run = args is None or args[4].shape[0] > AUTO_INTERPRETED_STEPS
-        engine = "numba" if long_run or is_compiled(loop, args) else "python"
     if engine == "numba":
-        return loop, engine
+        return loop
     if engine != "python":
-        raise SimulationError(f"engine must be 'numba', 'python' or 'auto', got {engine!r}")
+        raise SimulationError(f"engine must be 'numba' or 'python', got {engine!r}")
     py = getattr(loop, "py_func", loop)
     scope = dict(py.__globals__)
     scope["_run"] = plain_run_loop(getattr(model_cls.step, "py_func", model_cls.step))
-    return types.FunctionType(py.__code__, scope, py.__name__), engine
+    return types.FunctionType(py.__code__, scope, py.__name__)
 
 
 _MODULES: dict[tuple, object] = {}
