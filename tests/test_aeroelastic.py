@@ -158,3 +158,18 @@ def test_shipped_example_case():
     case = load_case(Path(__file__).resolve().parents[1] / "examples" / "typical_section_stall_flutter.toml")
     assert case.model == "leishman-crouse" and case.integrator == "rk4"
     assert case.motion.mean_deg == 14.0 and case.motion.reduced_frequency == pytest.approx(0.1, rel=0.01)
+
+
+@pytest.mark.parametrize("model", ["beddoes-leishman", "snel"])
+def test_staggered_coupling_engines_give_the_same_numbers(naca0012_polar, model):
+    """The compiled coupled loop and the same loop interpreted around the model's plain step (``engine="python"``,
+    the readable reference) give the same response to the last bit; ``auto`` runs one of them."""
+    sec = TypicalSection(mean_deg=14.0, mach=0.3, cycles=2, steps_per_cycle=180)
+    engines = ("numba", "python", "auto")
+    runs = [simulate_section(model, naca0012_polar, sec, coupling="staggered", engine=e) for e in engines]
+    for res in runs[1:]:
+        for c in ("cn", "cl", "cm"):
+            assert np.array_equal(getattr(res, c), getattr(runs[0], c)), (model, c)
+        for s in ("h", "theta", "theta_dot"):
+            assert np.array_equal(res[s], runs[0][s]), (model, s)
+    assert np.ptp(runs[0]["theta"]) > 0.5 * DEG  # the section moves (a 1 deg release)

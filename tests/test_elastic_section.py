@@ -183,6 +183,22 @@ def test_every_model_runs_on_the_elastic_section(naca0012_polar, cls):
     assert res.metadata["engine"] == "elastic-section:numba"
 
 
+def test_engines_give_the_same_numbers_with_an_inflow_table(naca0012_polar):
+    """The compiled coupled loop and the interpreted one (the model's plain step) agree to the last bit, with the
+    free stream from a table (its rate in the input row); ``metadata["engine"]`` names the engine that ran."""
+    sec = ElasticSection(chord_m=0.5, inflow_table=((0.0, 0.0, 40.0), (0.1, 4.0, 60.0), (0.3, 0.0, 50.0)),
+                         twist_deg=8.0, init_pos=(0.0, 0.0, 0.02), mass_matrix=np.diag([50.0, 50.0, 1.0]),
+                         stiffness_matrix=np.diag([2e4, 2e4, 2e3]), duration_s=0.3, dt_s=0.002)  # fmt: skip
+    a = simulate("beddoes-leishman", naca0012_polar, sec)
+    b = simulate("beddoes-leishman", naca0012_polar, sec, engine="python")
+    assert a.metadata["engine"] == "elastic-section:numba" and b.metadata["engine"] == "elastic-section:python"
+    for c in ("x", "th", "dth", "GFx", "GFM", "phi_Q"):
+        assert np.array_equal(a[c], b[c]), c
+    assert np.array_equal(a.cl, b.cl) and np.array_equal(a.alpha, b.alpha)
+    assert np.all(a.speed[sec.time_grid() >= 0.3] == 50.0)  # held beyond the table's end
+    assert a.speed[0] == pytest.approx(40.0, rel=1e-3)  # |U| at Q at rest: the table's first row
+
+
 def test_bad_mass_properties_name_the_value():
     with pytest.raises(MotionError, match=r"mass_matrix must be positive definite, got \[\[1.0, 0.0, 0.0\], "
                        r"\[0.0, -1.0, 0.0\].*smallest eigenvalue -1"):  # fmt: skip

@@ -176,7 +176,7 @@ def rk4_combine(x, k1, k2, k3, k4, h, n):
         x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@jit
+@jit_inline
 def rk4_step(deriv, p, x, h, f0, fm, f1, n_adv):
     """One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place.
 
@@ -190,6 +190,9 @@ def rk4_step(deriv, p, x, h, f0, fm, f1, n_adv):
     Only the first ``n_adv`` states are updated (the others are the caller's: stored inputs, discrete states).
     The one compiled RK4 of the package: the rotorcraft models' steps (:mod:`dynstall.models._rotorcraft`,
     :mod:`dynstall.models.onera`) and the structures of :mod:`dynstall.aeroelastic` take their steps with it.
+    Inlined into its callers (:func:`jit_inline`): ``deriv`` is then the caller's own global function, called
+    directly; a compiled function passed on as an argument to a compiled call would keep its caller out of numba's
+    disk cache (a "dynamic global"), to be compiled again in every process.
     """
     n = x.shape[0]
     k1 = np.empty(n)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
-from ..numerics import deficiency, interp2, jit, rk4_step, wrap_pi
+from ..numerics import deficiency, interp2, jit, jit_inline, rk4_step, wrap_pi
 from .base import U_ALPHA, U_DT, Parameters, param
 
 DEG = math.pi / 180.0
@@ -180,12 +180,13 @@ def lerp_row(u0, u1, w, out):
         out[i] = (1.0 - w) * u0[i] + w * u1[i]
 
 
-@jit
+@jit_inline
 def rk4_input_step(rhs, kp, x, u, s_u0, n_dyn):
     """One classical RK4 step of ``rhs(kp, x, u, dx)`` over ``u``'s ``dt``, from the input row stored at
     ``x[s_u0:s_u0 + 7]`` to ``u`` (inputs linear over the step; the angle interpolated across +-180 deg the short way);
     the first ``n_dyn`` states advance (:func:`dynstall.numerics.rk4_step`).  The step of the models whose states
-    all follow one right-hand side."""
+    all follow one right-hand side.  Inlined, as :func:`~dynstall.numerics.rk4_step` is, so that ``rhs`` is the
+    model's global function and its step stays in numba's disk cache."""
     u0 = x[s_u0 : s_u0 + 7].copy()
     u0[U_ALPHA] = u[U_ALPHA] - wrap_pi(u[U_ALPHA] - u0[U_ALPHA])
     um = np.empty(7)
