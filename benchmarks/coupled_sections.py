@@ -75,9 +75,9 @@ def main(argv=None) -> int:
     record = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
               "machine": machine(), "repeats": args.repeats, "runs": runs}  # fmt: skip
     line = json.dumps(record)
-    print(line)
     if args.out:
         Path(args.out).write_text(line + "\n", encoding="utf-8")
+    print(line)
     return 0
 
 
