@@ -432,8 +432,8 @@ def render_harness(model_cls) -> str:
 
 
 def plain_run_loop(step):
-    """The harness's ``run_loop`` (see :func:`harness_module`) as plain Python around ``step``: the loop of the
-    interpreted engines (``Model.run``, :func:`coupled_function`)."""
+    """The harness's ``run_loop`` (see :func:`harness_module`) as plain Python around ``step``: the loop of
+    ``Model.run``'s interpreted engines."""
 
     def run_loop(kp, x, u, y):
         for n in range(u.shape[0]):
@@ -483,7 +483,7 @@ Sources key: {key}
 """
 
 from dynstall.numerics import jit
-from {harness_mod} import run_loop as _run
+from {step_mod} import {step_name} as _step
 from {advance_mod} import {advance_name} as _advance
 from {loads_mod} import {loads_name} as _loads
 
@@ -491,12 +491,10 @@ from {loads_mod} import {loads_name} as _loads
 @jit
 def coupled_loop(kp, x, u, y, t, data, first, last):
     """Samples first to last - 1: the structure advances to t[n] and fills the model's input row u (_advance),
-    the model steps into y[n] (_run: the time loop of Model.run over that one row), and its outputs give the
-    structure's loads (_loads)."""
-    rows = u.reshape((1, u.shape[0]))
+    the model steps into y[n] (_step), and its outputs give the structure's loads (_loads)."""
     for n in range(first, last):
         _advance(data, t, n, u)
-        _run(kp, x, rows, y[n : n + 1])
+        _step(kp, x, u, y[n])
         _loads(data, t, n, u, y[n])
 '''
 
@@ -518,7 +516,7 @@ def render_coupled(model_cls, advance, loads) -> str:
     step_mod, step_name = _function_path(model_cls.step, "step", model_cls.name)
     return _COUPLED.format(
         model=f"{step_mod}.{step_name}", structure=f"{advance_mod}.{advance_name}", key=h.hexdigest()[:20],
-        harness_mod=harness, advance_mod=advance_mod, advance_name=advance_name, loads_mod=loads_mod,
+        step_mod=step_mod, step_name=step_name, advance_mod=advance_mod, advance_name=advance_name, loads_mod=loads_mod,
         loads_name=loads_name,
     )  # fmt: skip
 
@@ -534,11 +532,12 @@ def coupled_module(model_cls, advance, loads):
     the step to ``t[n]``, writing the model's input row ``u``), the model's step on that row into ``y[n]`` and
     ``loads(data, t, n, u, y[n])`` (the structure's loads from the outputs, and whatever it records); ``data`` is
     the structure's own (a tuple of arrays), so one template serves every structure
-    (:mod:`dynstall.aeroelastic`).  The step is the harness's ``run_loop`` over the one row (the time loop of
-    ``Model.run``, with the same argument types): the model's step is compiled once, for ``simulate`` and the
-    coupled loops alike, instead of once more inlined into each coupled loop.  Like the harness it is a file in
-    the private cache folder, so that numba caches the loop on disk, named by the hash of the harness's name and
-    of the source files of the structure's functions and what they call.
+    (:mod:`dynstall.aeroelastic`).  The step is inlined into the loop, as in the harness's ``run_loop``: calling
+    ``run_loop`` on a one-row view instead compiles no less (numba links the callee's code into the caller and
+    compiles it again) and passes the kernel tuple by value at every step.  Like the harness it is a file in the
+    private cache folder, so that numba caches the loop on disk, named by the hash of the harness's name (which
+    carries the hash of the model's sources) and of the source files of the structure's functions and what they
+    call.
     """
     key = (_kernel_identity(model_cls), _function_path(advance, "advance", model_cls.name),
            _function_path(loads, "loads", model_cls.name))  # fmt: skip
@@ -555,8 +554,8 @@ def coupled_module(model_cls, advance, loads):
 
 def coupled_function(model_cls, advance, loads, engine: str = "numba"):
     """The coupled loop of :func:`coupled_module` for an engine: ``"numba"`` the compiled loop, ``"python"`` the
-    same loop interpreted with the model's plain ``step`` (its ``py_func``, through :func:`plain_run_loop`; the
-    structure's functions and the numerical helpers compiled), as ``Model.run`` runs the python engine."""
+    same loop interpreted with the model's plain ``step`` (its ``py_func``; the structure's functions and the
+    numerical helpers compiled), as ``Model.run`` runs the python engine."""
     loop = coupled_module(model_cls, advance, loads).coupled_loop
     if engine == "numba":
         return loop
@@ -564,7 +563,7 @@ def coupled_function(model_cls, advance, loads, engine: str = "numba"):
         raise SimulationError(f"engine must be 'numba' or 'python', got {engine!r}")
     py = getattr(loop, "py_func", loop)
     scope = dict(py.__globals__)
-    scope["_run"] = plain_run_loop(getattr(model_cls.step, "py_func", model_cls.step))
+    scope["_step"] = getattr(model_cls.step, "py_func", model_cls.step)
     return types.FunctionType(py.__code__, scope, py.__name__)
 
 
