@@ -2,6 +2,7 @@
 
     python tools/harness_outputs.py save FILE.npz [--models a,b] [--quick]
     python tools/harness_outputs.py rotor FILE.npz [--models a,b]
+    python tools/harness_outputs.py sections FILE.npz [--models a,b]
     python tools/harness_outputs.py compare OLD.npz NEW.npz
 
 ``save`` runs every model of :mod:`dynstall.registry` on three motions (a harmonic pitch into stall, a pitch
@@ -9,7 +10,10 @@ ramp, a pitch with the speed and Mach number varying) through ``simulate`` (comp
 the batch kernels (:class:`dynstall.kernels.Sections`: harmonic motions generated in the kernel and input arrays)
 and the :class:`dynstall.kernels.Stepper`; ``ateflap`` also with a flap schedule on a flap family; every model
 that takes one also on a polar family over Mach (the SC1095 C81 tables).  ``rotor`` saves the maps of a short
-rotor run per model (the rotor's section bank: its indexed-subset loops).  ``compare`` checks every array of the
+rotor run per model (the rotor's section bank: its indexed-subset loops).  ``sections`` saves the coupled
+sections of :mod:`dynstall.aeroelastic` per model: the staggered typical section (both engines) and the monolithic
+one where the model has a right-hand side, the elastic section with a constant free stream and with an inflow
+table (both engines).  ``compare`` checks every array of the
 two files with ``np.array_equal(..., equal_nan=True)`` and prints the count.  A development tool: not shipped.
 """
 
@@ -194,6 +198,49 @@ def save_rotor(path: str, models: list[str]) -> None:
     print(f"saved {len(out)} arrays to {path}")
 
 
+def save_sections(path: str, models: list[str]) -> None:
+    """The coupled sections per model (see the module docstring): every output, state and the angle."""
+    from dynstall.aeroelastic import ElasticSection, TypicalSection, simulate_section
+    from dynstall.cases import shipped_data
+    from dynstall.errors import SimulationError
+    from dynstall.polar import Polar
+
+    warnings.simplefilter("ignore")
+    polar = Polar.from_csv(shipped_data("naca0012_m03_static_polar.csv"))
+    typical = TypicalSection(mean_deg=14.0, mach=0.3, cycles=6, steps_per_cycle=360)
+    short = TypicalSection(mean_deg=14.0, mach=0.3, cycles=2, steps_per_cycle=360)
+    elastic = ElasticSection(
+        mass_matrix=((50.0, 0, 0), (0, 50.0, 0), (0, 0, 2.0)), stiffness_matrix=((2000.0, 0, 0), (0, 8000.0, 0),
+        (0, 0, 900.0)), damping_matrix=((5.0, 0, 0), (0, 5.0, 0), (0, 0, 0.5)), inflow_m_s=(8.0, 60.0),
+        twist_deg=10.0, init_pos=(0.01, 0.0, 0.02), duration_s=1.0, dt_s=0.001, chord_m=0.5,
+    )  # fmt: skip
+    table = ElasticSection(inflow_table=((0.0, 0.0, 40.0), (0.3, 5.0, 60.0), (1.0, 0.0, 50.0)), twist_deg=12.0,
+                           init_pos=(0.0, 0.0, 0.03), duration_s=0.5, dt_s=0.002, chord_m=0.5)  # fmt: skip
+    out: dict[str, np.ndarray] = {}
+
+    def put(key, res):
+        for c in ("cn", "cc", "cl", "cd", "cm", "f", "alpha"):
+            _put(out, f"{key}|{c}", getattr(res, c))
+        for k, v in res.states.items():
+            _put(out, f"{key}|state:{k}", v)
+
+    for name in models:
+        t0 = time.perf_counter()
+        put(f"typical|{name}|staggered-numba", simulate_section(name, polar, typical, coupling="staggered"))
+        put(f"typical|{name}|staggered-python", simulate_section(name, polar, short, coupling="staggered",
+                                                                 engine="python"))  # fmt: skip
+        try:
+            put(f"typical|{name}|monolithic", simulate_section(name, polar, short, coupling="monolithic"))
+        except SimulationError:  # a discrete model, or a step too large for RK4
+            pass
+        put(f"elastic|{name}|numba", simulate_section(name, polar, elastic))
+        put(f"elastic|{name}|table-numba", simulate_section(name, polar, table))
+        put(f"elastic|{name}|table-python", simulate_section(name, polar, table, engine="python"))
+        print(f"sections {name}: {time.perf_counter() - t0:.1f} s", flush=True)
+    np.savez(path, **out)
+    print(f"saved {len(out)} arrays to {path}")
+
+
 def compare(a: str, b: str) -> int:
     old, new = np.load(a), np.load(b)
     ka, kb = set(old.files), set(new.files)
@@ -216,6 +263,9 @@ def main(argv=None) -> int:
     r = sub.add_parser("rotor")
     r.add_argument("path")
     r.add_argument("--models", default="beddoes-leishman,oye,snel,sheng")
+    sc = sub.add_parser("sections")
+    sc.add_argument("path")
+    sc.add_argument("--models", default="beddoes-leishman,leishman-crouse,oye,snel,iag,larsen,onera")
     c = sub.add_parser("compare")
     c.add_argument("old")
     c.add_argument("new")
@@ -225,6 +275,9 @@ def main(argv=None) -> int:
         return 0
     if args.cmd == "rotor":
         save_rotor(args.path, [m for m in args.models.split(",") if m])
+        return 0
+    if args.cmd == "sections":
+        save_sections(args.path, [m for m in args.models.split(",") if m])
         return 0
     return compare(args.old, args.new)
 
