@@ -460,7 +460,8 @@ def typical_loads(data, t, n, u, y):
     f[F_PREV, 1] = f[F_NOW, 1]
     f[F_NOW, 0] = lift
     f[F_NOW, 1] = moment
-    struct[n] = z
+    for i in range(4):  # element by element: an array assignment compiles numba's generic setitem (seconds)
+        struct[n, i] = z[i]
     alpha[n] = u[0]
 
 
@@ -1012,10 +1013,12 @@ def elastic_record(data, n):
         data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[9], data[11], data[12], data[13]
     )  # fmt: skip
     elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
-    struct[n, :6] = z
-    struct[n, 6:] = acc
-    loads[n, :6] = extra
-    loads[n, 6:9] = gf[G_NOW]
+    for i in range(6):  # element by element: an array assignment compiles numba's generic setitem (seconds)
+        struct[n, i] = z[i]
+        loads[n, i] = extra[i]
+    for i in range(3):
+        struct[n, 6 + i] = acc[i]
+        loads[n, 6 + i] = gf[G_NOW, i]
     loads[n, 9] = kins[n, K_PHI]
 
 
