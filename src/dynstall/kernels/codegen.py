@@ -39,6 +39,7 @@ from __future__ import annotations
 import hashlib
 import sys
 import types
+from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import SimulationError
@@ -431,7 +432,7 @@ def render_harness(model_cls) -> str:
     )
 
 
-def plain_run_loop(step):
+def plain_run_loop(step: Callable) -> Callable:
     """The harness's ``run_loop`` (see :func:`harness_module`) as plain Python around ``step``: the loop of
     ``Model.run``'s interpreted engines."""
 
@@ -499,7 +500,7 @@ def coupled_loop(kp, x, u, y, t, data, first, last):
 '''
 
 
-def render_coupled(model_cls, advance, loads) -> str:
+def render_coupled(model_cls, advance: Callable, loads: Callable) -> str:
     """The source of the coupled-loop module of ``model_cls`` with the structure functions ``advance`` and
     ``loads`` (see :func:`coupled_module`)."""
     import numba
@@ -524,7 +525,7 @@ def render_coupled(model_cls, advance, loads) -> str:
 _COUPLED_MODULES: dict[tuple, object] = {}
 
 
-def coupled_module(model_cls, advance, loads):
+def coupled_module(model_cls, advance: Callable, loads: Callable) -> types.ModuleType:
     """The generated module of the staggered coupling of ``model_cls`` with a structure (generated on first use,
     then kept for the process): ``coupled_loop(kp, x, u, y, t, data, first, last)``.
 
@@ -552,7 +553,7 @@ def coupled_module(model_cls, advance, loads):
     return mod
 
 
-def coupled_function(model_cls, advance, loads, engine: str = "numba"):
+def coupled_function(model_cls, advance: Callable, loads: Callable, engine: str = "numba") -> Callable:
     """The coupled loop of :func:`coupled_module` for an engine: ``"numba"`` the compiled loop, ``"python"`` the
     same loop interpreted with the model's plain ``step`` (its ``py_func``; the structure's functions and the
     numerical helpers compiled), as ``Model.run`` runs the python engine."""
