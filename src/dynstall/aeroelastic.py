@@ -25,7 +25,9 @@ Coupling:
   iteration (contraction ~ apparent mass / structural mass);
 * **staggered** (discrete-time models, or continuous ones through their compiled step): per time step the structure
   is advanced by RK4 with the aerodynamic loads extrapolated linearly from the last two steps (second-order
-  predictor), then the model's compiled ``step`` is called with the new kinematics.
+  predictor), then the model's ``step`` is called with the new kinematics; the time loop is generated around the
+  model's ``step`` (:func:`dynstall.kernels.codegen.coupled_module`, with :func:`typical_advance` and
+  :func:`typical_loads`), as the time loop of :func:`dynstall.simulate` is.
 
 ``TypicalSection`` is the case-file motion type ``typical-section``; :func:`simulate_section` (called by
 :func:`dynstall.simulate` for it) returns a :class:`~dynstall.results.Result` whose states include ``h`` [m],
@@ -44,7 +46,7 @@ import numpy as np
 
 from .errors import MotionError, SimulationError
 from .motion import DEG, SPEED_OF_SOUND, Motion, _check_positive, _speed_and_mach
-from .numerics import jit
+from .numerics import jit, rk4_step
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import Result
@@ -417,32 +419,69 @@ def _initial(mdl, sec: TypicalSection, section: _Section):
 
 
 @jit
-def _structure_deriv(sp, z, w, f0l, f0m, f1l, f1m, out):
-    hdd, thdd = section_accelerations(sp, z, (1.0 - w) * f0l + w * f1l, (1.0 - w) * f0m + w * f1m)
+def _structure_deriv(sp, z, f, out):
+    """``z' = (h_dot, theta_dot, h_dd, theta_dd)`` of the structure alone under the loads ``f = (lift, moment)``."""
+    hdd, thdd = section_accelerations(sp, z, f[0], f[1])
     out[0] = z[2]
     out[1] = z[3]
     out[2] = hdd
     out[3] = thdd
 
 
+# rows of the loads record of the staggered typical section (lift, moment): the last step, the one before, the
+# extrapolation to the end of the step, and the middle of the step
+(F_NOW, F_PREV, F_NEXT, F_MID) = range(4)
+
+
 @jit
-def structure_rk4(sp, z, dt, f0l, f0m, f1l, f1m):
-    """RK4 over ``dt`` of the structure alone with loads linear in time from ``(f0l, f0m)`` to ``(f1l, f1m)``."""
-    k1 = np.empty(4)
-    k2 = np.empty(4)
-    k3 = np.empty(4)
-    k4 = np.empty(4)
-    _structure_deriv(sp, z, 0.0, f0l, f0m, f1l, f1m, k1)
-    _structure_deriv(sp, z + 0.5 * dt * k1, 0.5, f0l, f0m, f1l, f1m, k2)
-    _structure_deriv(sp, z + 0.5 * dt * k2, 0.5, f0l, f0m, f1l, f1m, k3)
-    _structure_deriv(sp, z + dt * k3, 1.0, f0l, f0m, f1l, f1m, k4)
-    return z + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+def typical_advance(data, t, n, u):
+    """Staggered coupling, structure side (:func:`dynstall.kernels.codegen.coupled_module`): the loads at ``t[n]``
+    extrapolated linearly from the last two steps, the structure advanced to ``t[n]`` by RK4
+    (:func:`dynstall.numerics.rk4_step`) with the loads linear over the step, and the model's input row ``u`` from
+    its state and the accelerations at the extrapolated loads.  ``data = (sp, z, f, struct, alpha)``: section
+    constants, structural state, loads record (rows ``F_*``), and the records of the state and the angle."""
+    sp, z, f = data[0], data[1], data[2]
+    dt = t[n] - t[n - 1]
+    for i in range(2):
+        f[F_NEXT, i] = 2.0 * f[F_NOW, i] - f[F_PREV, i]
+        f[F_MID, i] = 0.5 * f[F_NOW, i] + 0.5 * f[F_NEXT, i]
+    rk4_step(_structure_deriv, sp, z, dt, f[F_NOW], f[F_MID], f[F_NEXT], 4)
+    hdd, thdd = section_accelerations(sp, z, f[F_NEXT, 0], f[F_NEXT, 1])
+    section_input(sp, z, hdd, thdd, dt, u)
+
+
+@jit
+def typical_loads(data, t, n, u, y):
+    """Staggered coupling, load side: the section loads of the model's outputs ``y`` at ``t[n]`` into the loads
+    record, and the structural state and the angle into their records (see :func:`typical_advance`)."""
+    sp, z, f, struct, alpha = data
+    lift, moment = section_loads(sp, y)
+    f[F_PREV, 0] = f[F_NOW, 0]
+    f[F_PREV, 1] = f[F_NOW, 1]
+    f[F_NOW, 0] = lift
+    f[F_NOW, 1] = moment
+    for i in range(4):  # element by element: an array assignment compiles numba's generic setitem (seconds)
+        struct[n, i] = z[i]
+    alpha[n] = u[0]
+
+
+def _coupled_loop(cls, advance, loads, engine: str, args: tuple):
+    """The staggered coupled loop of model class ``cls`` with a structure's ``advance`` and ``loads``
+    (:func:`dynstall.kernels.codegen.coupled_function`) and the engine that runs it: ``"auto"`` is resolved as
+    :meth:`dynstall.models.base.Model.run` resolves it, the compiled loop unless it is not compiled yet (for the
+    arguments ``args``) and the run (time grid ``args[4]``) has at most ``AUTO_INTERPRETED_STEPS`` steps."""
+    from .kernels.codegen import coupled_function, coupled_module
+    from .models.base import AUTO_INTERPRETED_STEPS
+    from .numerics import is_compiled
+
+    if engine == "auto":
+        loop = coupled_module(cls, advance, loads).coupled_loop
+        engine = "numba" if args[4].shape[0] > AUTO_INTERPRETED_STEPS or is_compiled(loop, args) else "python"
+    return coupled_function(cls, advance, loads, engine), engine
 
 
 def _staggered(mdl, sec, section, t, engine):
     s, kp, x, y0, acc = _initial(mdl, sec, section)
-    cls = type(mdl)
-    step = cls.step if engine == "numba" else getattr(cls.step, "py_func", cls.step)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
     y[0] = y0
@@ -450,18 +489,11 @@ def _staggered(mdl, sec, section, t, engine):
     struct[0] = s
     alpha = np.zeros(t.size)
     alpha[0] = section.input_row(s, acc)[0]
-    f_now = f_prev = section.loads(y0)
-    u = np.zeros(7)
-    for n in range(1, t.size):
-        dt = t[n] - t[n - 1]
-        f_next = (2.0 * f_now[0] - f_prev[0], 2.0 * f_now[1] - f_prev[1])  # linear extrapolation over the step
-        s = structure_rk4(section.sp, s, dt, f_now[0], f_now[1], f_next[0], f_next[1])
-        hdd, thdd = section_accelerations(section.sp, s, f_next[0], f_next[1])
-        section_input(section.sp, s, hdd, thdd, dt, u)
-        step(kp, x, u, y[n])
-        f_prev, f_now = f_now, section_loads(section.sp, y[n])
-        struct[n] = s
-        alpha[n] = u[0]
+    f = np.zeros((4, 2))
+    f[F_NOW] = f[F_PREV] = section.loads(y0)
+    args = (kp, x, np.zeros(7), y, t, (section.sp, np.array(s, dtype=float), f, struct, alpha), 1, t.size)
+    loop, _ = _coupled_loop(type(mdl), typical_advance, typical_loads, engine, args)
+    loop(*args)
     return y, struct, alpha
 
 
@@ -532,8 +564,10 @@ def simulate_section(
     model, polar, parameters, parameter_set :
         As for :func:`dynstall.simulate`.
     section : TypicalSection
-    engine : {"numba", "python"}
-        Engine of the compiled step (staggered coupling).
+    engine : {"numba", "python", "auto"}
+        Engine of the staggered coupling's loop (:func:`dynstall.kernels.codegen.coupled_function`): compiled, or
+        interpreted around the model's plain ``step``; ``auto`` as for :meth:`dynstall.models.base.Model.run`
+        (:func:`_coupled_loop`).
     integrator : str, optional
         Monolithic coupling: ``"rk4"`` (default) or a ``solve_ivp`` method.
     coupling : {"auto", "monolithic", "staggered"}
@@ -820,14 +854,21 @@ class ElasticSection(Motion):
 
     def inflow(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Free stream ``(U_x, U_y)`` at ``t`` and its rate (linear in time between table rows)."""
+        u0, rate = self.inflow_series(np.array([float(t)]))
+        return u0[0], rate[0]
+
+    def inflow_series(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`inflow` at the times ``t``: arrays ``[n, 2]`` of ``(U_x, U_y)`` and of their rates."""
+        t = np.asarray(t, dtype=float)
+        rate = np.zeros((t.size, 2))
         if self.inflow_table is None:
-            return np.asarray(self.inflow_m_s, dtype=float), np.zeros(2)
+            return np.tile(np.asarray(self.inflow_m_s, dtype=float), (t.size, 1)), rate
         tab = np.asarray(self.inflow_table, dtype=float)
-        u0 = np.array([np.interp(t, tab[:, 0], tab[:, 1]), np.interp(t, tab[:, 0], tab[:, 2])])
-        rate = np.zeros(2)
-        if tab.shape[0] > 1 and tab[0, 0] <= t < tab[-1, 0]:
-            i = int(np.searchsorted(tab[:, 0], t, side="right")) - 1
-            rate = (tab[i + 1, 1:] - tab[i, 1:]) / (tab[i + 1, 0] - tab[i, 0])
+        u0 = np.stack([np.interp(t, tab[:, 0], tab[:, 1]), np.interp(t, tab[:, 0], tab[:, 2])], axis=1)
+        if tab.shape[0] > 1:
+            inside = (tab[0, 0] <= t) & (t < tab[-1, 0])
+            i = np.searchsorted(tab[:, 0], t[inside], side="right") - 1
+            rate[inside] = (tab[i + 1, 1:] - tab[i, 1:]) / (tab[i + 1, 0] - tab[i, 0])[:, None]
         return u0, rate
 
     def modes(self) -> list[dict]:
@@ -888,27 +929,15 @@ def elastic_accelerations(minv, cc, kk, act, z, gf, out):
 
 
 @jit
-def _elastic_deriv(minv, cc, kk, act, z, gf, out):
+def _elastic_deriv(p, z, gf, out):
+    """``z' = (q', q'')`` under the generalized loads ``gf``, zero for the inactive degrees of freedom
+    (``LD_CalcContStateDeriv``); ``p = (M^-1, C, K, active)``."""
+    minv, cc, kk, act = p
     acc = np.empty(3)
     elastic_accelerations(minv, cc, kk, act, z, gf, acc)
     for i in range(3):
         out[i] = z[3 + i] * act[i]
         out[3 + i] = acc[i]
-
-
-@jit
-def elastic_rk4(minv, cc, kk, act, z, dt, gf0, gf1):
-    """RK4 over ``dt`` with the generalized loads linear in time from ``gf0`` to ``gf1`` (``LD_RK4``)."""
-    gm = 0.5 * (gf0 + gf1)
-    k1 = np.empty(6)
-    k2 = np.empty(6)
-    k3 = np.empty(6)
-    k4 = np.empty(6)
-    _elastic_deriv(minv, cc, kk, act, z, gf0, k1)
-    _elastic_deriv(minv, cc, kk, act, z + 0.5 * dt * k1, gm, k2)
-    _elastic_deriv(minv, cc, kk, act, z + 0.5 * dt * k2, gm, k3)
-    _elastic_deriv(minv, cc, kk, act, z + dt * k3, gf1, k4)
-    return z + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 @jit
@@ -972,6 +1001,61 @@ def elastic_loads(sp, gfm, kin, y, gf, extra):
     extra[5] = tau_a
 
 
+# rows of the generalized-loads record of the staggered elastic section: the last step, the one before, the
+# extrapolation to the end of the step, and the middle of the step
+(G_NOW, G_PREV, G_NEXT, G_MID) = range(4)
+
+
+@jit
+def elastic_record(data, n):
+    """Sample ``n`` of the records: state and accelerations at the last loads, the loads, the flow angle."""
+    minv, cc, kk, act, z, gf, acc, extra, kins, struct, loads = (
+        data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[9], data[11], data[12], data[13]
+    )  # fmt: skip
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
+    for i in range(6):  # element by element: an array assignment compiles numba's generic setitem (seconds)
+        struct[n, i] = z[i]
+        loads[n, i] = extra[i]
+    for i in range(3):
+        struct[n, 6 + i] = acc[i]
+        loads[n, 6 + i] = gf[G_NOW, i]
+    loads[n, 9] = kins[n, K_PHI]
+
+
+@jit
+def elastic_advance(data, t, n, u):
+    """Staggered coupling of the elastic section, structure side (:func:`dynstall.kernels.codegen.coupled_module`,
+    OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two
+    steps (``LD_Input_ExtrapInterp``), the structure advanced by RK4 (:func:`dynstall.numerics.rk4_step`) with the
+    loads linear over the step (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with
+    the accelerations at the extrapolated loads.
+    ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``: the packed constants
+    of :class:`_Elastic`, the state, the loads record (rows ``G_*``), work rows, the free stream and its rate at
+    every sample (``[n, 4]``), and the records."""
+    sp, minv, cc, kk, act, z, gf, acc, flow, kins = (
+        data[0], data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[10], data[11]
+    )  # fmt: skip
+    dt = t[n] - t[n - 1]
+    for i in range(3):
+        gf[G_NEXT, i] = 2.0 * gf[G_NOW, i] - gf[G_PREV, i]
+        gf[G_MID, i] = 0.5 * (gf[G_NOW, i] + gf[G_NEXT, i])
+    rk4_step(_elastic_deriv, (minv, cc, kk, act), z, dt, gf[G_NOW], gf[G_MID], gf[G_NEXT], 6)  # LD_RK4
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NEXT], acc)
+    elastic_input_row(sp, z, acc, flow[n, 0:2], flow[n, 2:4], dt, u, kins[n])
+
+
+@jit
+def elastic_loads_record(data, t, n, u, y):
+    """Staggered coupling of the elastic section, load side: the generalized loads of the model's outputs ``y``
+    at ``t[n]`` (:func:`elastic_loads`) into the loads record, and sample ``n`` of the records
+    (:func:`elastic_record`; see :func:`elastic_advance`)."""
+    sp, gfm, gf, extra, kins = data[0], data[5], data[7], data[9], data[11]
+    for i in range(3):
+        gf[G_PREV, i] = gf[G_NOW, i]
+    elastic_loads(sp, gfm, kins[n], y, gf[G_NOW], extra)
+    elastic_record(data, n)
+
+
 class _Elastic:
     """The packed constants of an :class:`ElasticSection` for the compiled helpers (SI, radians)."""
 
@@ -1008,8 +1092,18 @@ def simulate_elastic_section(
     The coupling is OpenFAST's UA driver's (``UnsteadyAero_Driver.f90``, SimMod 3): at each step the loads from the
     model's outputs at ``t`` and those of the previous step give, by linear extrapolation, the loads at
     ``t + dt``; the structure is advanced by RK4 with the loads linear over the step (``LD_RK4``); then the model's
-    compiled ``step`` is called with the kinematics at ``t + dt`` (explicit, no iteration).  The accelerations for
-    the rates in the input row come from the structure at the extrapolated loads.
+    ``step`` is called with the kinematics at ``t + dt`` (explicit, no iteration).  The accelerations for
+    the rates in the input row come from the structure at the extrapolated loads.  The time loop is the generated
+    coupled loop of the model (:func:`dynstall.kernels.codegen.coupled_module`, with :func:`elastic_advance` and
+    :func:`elastic_loads_record`).
+
+    Parameters
+    ----------
+    model, polar, parameters, parameter_set :
+        As for :func:`dynstall.simulate`.
+    section : ElasticSection
+    engine : {"numba", "python", "auto"}
+        As for :func:`simulate_section`; ``metadata["engine"]`` says which ran.
 
     Returns
     -------
@@ -1032,8 +1126,6 @@ def simulate_elastic_section(
     )
     cls = type(mdl)
     kp = mdl.kp._replace(chord=float(sec.chord_m))
-    step = cls.step if engine == "numba" else getattr(cls.step, "py_func", cls.step)
-    init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
     x = np.zeros(mdl.n_states)
@@ -1042,43 +1134,26 @@ def simulate_elastic_section(
     loads = np.zeros((t.size, 10))
     kins = np.zeros((t.size, 5))
     row = np.empty(7)
-    gf = np.empty(3)
+    gf = np.zeros((4, 3))  # the generalized loads record (rows G_*)
     extra = np.empty(6)
     acc = np.zeros(3)
     sp, minv, cc, kk, act, gfm = el.sp, el.minv, el.cc, el.kk, el.act, el.gf
+    flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
+    data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
+    args = (kp, x, row, y, t, data, 1, t.size)
+    loop, engine = _coupled_loop(cls, elastic_advance, elastic_loads_record, engine, args)
+    init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf, extra)
-    elastic_accelerations(minv, cc, kk, act, z, gf, acc)
+    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
+    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf, extra)
-    gf_now = gf.copy()
-    gf_prev = gf_now
-
-    def record(i):
-        elastic_accelerations(minv, cc, kk, act, z, gf_now, acc)
-        struct[i, :6] = z
-        struct[i, 6:] = acc
-        loads[i, :6] = extra
-        loads[i, 6:9] = gf_now
-        loads[i, 9] = kins[i, K_PHI]
-
-    record(0)
-    for n in range(1, t.size):
-        dt = t[n] - t[n - 1]
-        gf_next = 2.0 * gf_now - gf_prev  # LD_Input_ExtrapInterp: linear from t - dt and t
-        z = elastic_rk4(minv, cc, kk, act, z, dt, gf_now, gf_next)
-        elastic_accelerations(minv, cc, kk, act, z, gf_next, acc)
-        if sec.inflow_table is not None:
-            u0, u0r = sec.inflow(t[n])
-        elastic_input_row(sp, z, acc, u0, u0r, dt, row, kins[n])
-        step(kp, x, row, y[n])
-        gf_prev = gf_now
-        elastic_loads(sp, gfm, kins[n], y[n], gf, extra)
-        gf_now = gf.copy()
-        record(n)
+    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
+    gf[G_PREV] = gf[G_NOW]
+    elastic_record(data, 0)
+    loop(*args)
     alpha = kins[:, K_ALPHA]
     speed = kins[:, K_SPEED]
     if not np.all(np.isfinite(y[:, :5])) or not np.all(np.isfinite(struct)):
