@@ -209,18 +209,33 @@ def _flap_only(target: TrimTarget) -> TrimTarget:
     )
 
 
-def _max_thrust(solver, make, target, u, res, note, stage="quasi-static"):
-    """Collective of maximum thrust with the flapping trimmed (three-point parabola around the saturation)."""
+def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=None):
+    """Collective of maximum thrust with the flapping trimmed (three-point parabola around the saturation).
+
+    ``jac`` (optional): the Jacobian of the full residual in ``(theta75, theta1c, theta1s)`` at ``u`` (the one
+    that declared the saturation).  Its flapping block starts the flapping trim at the first collective, and each
+    later collective starts from the flapping Jacobian (Broyden-updated) of the previous one; its collective column
+    predicts the cyclic at a new collective from the nearest trimmed point (first-order in the collective change).
+    A prediction only saves iterations: each point is trimmed to the flapping tolerance, and a line search that
+    fails with the carried Jacobian gets a fresh finite-difference one (:func:`_newton`).
+    """
     flap = _flap_only(target)
     pts = {}
+    full = None if jac is None or np.shape(jac) != (3, 3) else np.asarray(jac, dtype=float)
+    carried = [None if full is None else full[1:, 1:]]
 
     def at(theta):
         key = round(float(theta), 6)
         if key not in pts:
             v = u.copy()
             v[0] = theta
+            if pts and full is not None:  # cyclic predicted from the nearest trimmed point
+                near = min(pts.values(), key=lambda p: abs(p[1][0] - theta))[1]
+                v[1:] = near[1:] - np.linalg.solve(full[1:, 1:], full[1:, 0] * (theta - near[0]))
             res0 = _solve(solver, make(v), solver.snapshot())
-            v, res1, _, jac1, _, _ = _newton(solver, make, flap, v, res0, note, stage=stage)
+            v, res1, _, jac1, _, _ = _newton(solver, make, flap, v, res0, note, jac=carried[0], stage=stage)
+            if jac1 is not None:
+                carried[0] = jac1
             pts[key] = (res1.coefficients["ct_sigma"], v, res1, jac1)
         return pts[key]
 
@@ -280,7 +295,7 @@ def trim(solver, target: TrimTarget, initial: Controls, final_solver=None, progr
     if target.unknowns:
         u, res, r, jac, status, iterations = _newton(solver, make, target, u, res, note)
         if status == "saturated" and not dynamic:  # the static tables' limit (the dynamic trim goes on from here)
-            u, res, r, jac = _max_thrust(solver, make, target, u, res, note)
+            u, res, r, jac = _max_thrust(solver, make, target, u, res, note, jac=jac)
             status = "thrust-limited"
             limited_by = f"{solver.model_name} (quasi-static trim)"
     else:
@@ -297,7 +312,7 @@ def trim(solver, target: TrimTarget, initial: Controls, final_solver=None, progr
             final_solver, make, target, u, out, note, jac=jac, stage="dynamic", confirm=True
         )
         if status == "saturated":
-            u, out, r, jac = _max_thrust(final_solver, make, target, u, out, note, stage="dynamic")
+            u, out, r, jac = _max_thrust(final_solver, make, target, u, out, note, stage="dynamic", jac=jac)
             status = "thrust-limited"
             limited_by = final_solver.model_name
             if not _flap_only(target).satisfied(out):
