@@ -266,18 +266,10 @@ class SectionBank:
         at least 1 % of the row's largest) and their outputs discarded; they are re-initialized by
         :meth:`evaluate` when they come back, so their states never matter.
         """
-        uu = u
-        if not np.all(use):
-            uu = u.copy()
-            off = ~use
-            uu[off, 0] = np.clip(uu[off, 0], -0.785, 0.785)
-            floor = 0.01 * max(float(np.max(u[:, U_SPEED])), 1.0)
-            slow = off & (uu[:, U_SPEED] < floor)
-            if np.any(slow):
-                scale = floor / np.maximum(uu[slow, U_SPEED], 1e-9)
-                uu[slow, U_SPEED] = floor
-                uu[slow, U_MACH] = uu[slow, U_MACH] * scale
-            uu[off, 1:4] = 0.0
+        if self._rows is None:
+            self._rows = np.empty_like(u)
+        uu = self._rows
+        _harmless_rows(u, use, uu)
         st = self.stepper
         kw = dict(speed=uu[:, U_SPEED], mach=uu[:, U_MACH], alpha_dot=uu[:, 1], q=uu[:, 2], q_dot=uu[:, 3])
         dt = float(uu[0, U_DT])
@@ -295,17 +287,17 @@ class SectionBank:
         input.  Returns ``(cl, cd, cm, cn, cc, f, y)`` (``y`` the model output rows, diagnostics included; rows
         of static sections hold the static values and ``f`` NaN).
         """
-        n = self.n
         y = self.Y
+        if self._index is None:
+            self._index = np.empty((3, self.n), dtype=np.int64)
+        ix = self._index
         if self.has_model:
             use = np.asarray(use_model, dtype=bool)
-            i_start = np.flatnonzero(use & ~self.active)
+            n_start, n_cont, n_static = _partition(use, self.active, self.stepper is None, ix)
+            i_start, i_cont, i_static = ix[0, :n_start], ix[1, :n_cont], ix[2, :n_static]
             single = len(self.groups) == 1
             if self.stepper is not None:
                 self._step_kernels(u, use)
-                i_cont = i_start[:0]
-            else:
-                i_cont = np.flatnonzero(use & self.active)
             for kp, idx in self.groups:
                 js = i_start if single else np.intersect1d(i_start, idx, assume_unique=True)
                 jc = i_cont if single else np.intersect1d(i_cont, idx, assume_unique=True)
@@ -313,10 +305,10 @@ class SectionBank:
                     self.init_many(kp, self.X, u, y, js)
                 if jc.size:
                     self.step_many(kp, self.X, u, y, jc)
-            self.active[:] = use
-            i_static = np.flatnonzero(~use)
         else:
-            i_static = np.arange(n)
+            if self._all is None:
+                self._all = np.arange(self.n, dtype=np.int64)
+            i_static = self._all
         if i_static.size:
             alpha, mach = u[:, 0], u[:, U_MACH]
             if len(self.tables) == 1:
@@ -326,10 +318,70 @@ class SectionBank:
                     idx = i_static[self.section_airfoil[i_static] == k]
                     if idx.size:
                         tab.lookup(alpha, mach, idx, y)
-        if self.has_model and not np.all(np.isfinite(y[:, :5])):
-            bad = int(np.flatnonzero(~np.all(np.isfinite(y[:, :5]), axis=1))[0])
-            raise SimulationError(
-                f"{self.model_name} produced a non-finite load at section {bad} (alpha = "
-                f"{math.degrees(u[bad, 0]):g} deg, speed = {u[bad, U_SPEED]:g} m/s, dt = {u[bad, U_DT]:g} s)"
-            )
+        if self.has_model:
+            bad = _first_nonfinite(y, Y_F)  # C_N, C_C, C_L, C_D, C_M
+            if bad >= 0:
+                raise SimulationError(
+                    f"{self.model_name} produced a non-finite load at section {bad} (alpha = "
+                    f"{math.degrees(u[bad, 0]):g} deg, speed = {u[bad, U_SPEED]:g} m/s, dt = {u[bad, U_DT]:g} s)"
+                )
         return y[:, Y_CL], y[:, Y_CD], y[:, Y_CM], y[:, Y_CN], y[:, Y_CC], y[:, Y_F], y
+
+    _index = None
+    _all = None
+    _rows = None
+
+
+@jit
+def _partition(use, active, step_active, out):
+    """Split the sections by their next step: rows of ``out`` receive the sections to initialize (``use`` and not
+    ``active``), to step (``use`` and ``active``, only with ``step_active``) and to take from the static tables
+    (not ``use``), each in increasing order; ``active`` becomes ``use``.  Returns the three counts."""
+    n_start = n_cont = n_static = 0
+    for i in range(use.shape[0]):
+        if use[i]:
+            if active[i]:
+                if step_active:
+                    out[1, n_cont] = i
+                    n_cont += 1
+            else:
+                out[0, n_start] = i
+                n_start += 1
+        else:
+            out[2, n_static] = i
+            n_static += 1
+        active[i] = use[i]
+    return n_start, n_cont, n_static
+
+
+@jit
+def _harmless_rows(u, use, out):
+    """Input rows of the batch stepper: ``u`` for the sections in the model's domain (``use``), and for the
+    others a harmless row (angle clipped to +-45 deg, rates zero, speed at least 1 % of the largest, Mach scaled
+    with it), whose outputs are discarded (:meth:`SectionBank._step_kernels`)."""
+    n = u.shape[0]
+    top = -math.inf
+    for i in range(n):
+        top = max(top, u[i, U_SPEED])
+    floor = 0.01 * max(top, 1.0)
+    for i in range(n):
+        for j in range(u.shape[1]):
+            out[i, j] = u[i, j]
+        if not use[i]:
+            out[i, 0] = min(max(u[i, 0], -0.785), 0.785)
+            if u[i, U_SPEED] < floor:
+                out[i, U_MACH] = u[i, U_MACH] * (floor / max(u[i, U_SPEED], 1e-9))
+                out[i, U_SPEED] = floor
+            out[i, 1] = 0.0
+            out[i, 2] = 0.0
+            out[i, 3] = 0.0
+
+
+@jit
+def _first_nonfinite(y, n_cols):
+    """The first row of ``y`` with a non-finite value among its first ``n_cols`` columns (-1 when none)."""
+    for i in range(y.shape[0]):
+        for j in range(n_cols):
+            if not math.isfinite(y[i, j]):
+                return i
+    return -1

@@ -43,6 +43,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ParameterError
+from ..models.base import Y_F
 from ..numerics import jit
 from .geometry import DEG, Controls, FlightCondition, Rotor
 from .inflow import Inflow, InflowState
@@ -299,6 +300,8 @@ class RotorSolver:
         self._work["use"] = np.zeros(n, dtype=bool)
         self._work["u"] = np.zeros((n, 7))
         self._work["blade_sums"] = np.zeros((3, self.nb))
+        self._arguments = None  # (controls, the kernels' fixed arguments): see _step_arguments
+        self._no_outputs = np.zeros((1, 1, 1))
         self.wake = None
         if self.inflow.is_wake:
             from .wake import PrescribedWake
@@ -457,27 +460,17 @@ class RotorSolver:
         st.inflow = InflowState(self.lambda_free + lam_i0, lam_c, lam_s)
         return change
 
-    def _aero(self, st: _March, ctl: Controls, psi: float, record: dict | None, row: int, full: bool = True):
-        """Loads at azimuth ``psi``: returns flap and torsion forcing per blade and the hub load sums.
-
-        ``record`` receives row ``row`` of the section and blade fields; with ``full`` false only those that the
-        convergence test of :meth:`solve` reads (flapping, hub loads, C_N), for a revolution that cannot be the
-        last one.
-        """
+    def _step_arguments(self, ctl: Controls) -> tuple:
+        """The arguments of the compiled kernels that stay fixed over a solve (``ctl``'s pitch terms among them),
+        built once per controls object."""
+        cached = self._arguments
+        if cached is not None and cached[0] is ctl:
+            return cached[1]
         r, cond, s, w = self.rotor, self.condition, self.settings, self._work
+        b = r.blade
         exact = s.kinematics == "exact"
-        _kinematics_kernel(
-            psi + self.blade_offset,
-            st.beta,
-            st.dbeta,
-            st.theta_el,
-            st.dtheta_el,
-            self.x,
-            self.e,
-            self.ns,
-            cond.advance_ratio,
-            *self._inflow_coefficients(st),
-            self._wake_inflow(st, psi),
+        kin_a = (self.x, self.e, self.ns, cond.advance_ratio)
+        kin_b = (
             ctl.theta75_deg * DEG,
             ctl.theta1c_deg * DEG,
             ctl.theta1s_deg * DEG,
@@ -492,46 +485,11 @@ class RotorSolver:
             s.ds_alpha_limit_deg * DEG,
             s.ds_min_speed_ratio * r.tip_speed,
             self.dt,
-            st.alpha_hist,
-            st.q_hist,
-            st.n_hist,
-            w["u"],
-            w["phi"],
-            w["theta"],
-            w["lam"],
-            w["u_t"],
-            w["u_p"],
-            w["use"],
         )
-        u = w["u"]
-        if self.bank is None:
-            cl = cd = cm = w["zeros"]
-            fsep = w["nan"]
-            y = None
-            use = w["false"]
-        else:
-            cl, cd, cm, _cn, _cc, fsep, y = self.bank.evaluate(u, w["use"])
-            use = w["use"]
-        b = r.blade
-        tor = b.torsion
-        blade_sums = w["blade_sums"]
-        hub = np.zeros(8)
-        _loads_kernel(
-            self.bank is None,
-            s.linear_lift_slope,
-            s.linear_cd0,
-            cl,
-            cd,
-            cm,
-            self.tip_factor,
-            u,
-            w["phi"],
-            w["theta"],
-            w["lam"],
-            w["u_t"],
-            w["u_p"],
-            psi + self.blade_offset,
-            st.beta,
+        kin_out = (w["u"], w["phi"], w["theta"], w["lam"], w["u_t"], w["u_p"], w["use"])
+        loads_a = (self.bank is None, s.linear_lift_slope, s.linear_cd0)
+        loads_b = (self.tip_factor, w["u"], w["phi"], w["theta"], w["lam"], w["u_t"], w["u_p"])
+        loads_c = (
             exact,
             self.x,
             self.dx,
@@ -548,85 +506,113 @@ class RotorSolver:
             w["cn"],
             w["cc"],
             w["cl_eff"],
-            blade_sums,
-            hub,
+            w["blade_sums"],
         )
-        m_beta, m_theta, t_blade = blade_sums[0], blade_sums[1], blade_sums[2]
-        f_beta = m_beta / (b.flap_inertia_kg_m2 * r.omega_rad_s**2) + self.k_over_i * self.precone
-        if exact:
-            bb = st.beta
-            f_beta = f_beta + self.nu2 * bb - ((self.es_over_i + np.cos(bb)) * np.sin(bb) + self.k_over_i * bb)
-        f_theta = m_theta / (tor.inertia_kg_m2 * r.omega_rad_s**2) if tor is not None else np.zeros(self.nb)
-        if record is not None and not full:
-            record["cn"][row] = w["cn"]
-            record["hub"][row] = hub
-            record["beta"][row] = st.beta
-        elif record is not None:
-            record["alpha"][row] = u[:, 0]
-            record["mach"][row] = u[:, 5]
-            record["speed"][row] = u[:, 4]
-            record["cl"][row] = w["cl_eff"]
-            record["cd"][row] = cd
-            record["cm"][row] = cm
-            record["cn"][row] = w["cn"]
-            record["cc"][row] = w["cc"]
-            record["f"][row] = fsep
-            record["theta"][row] = w["theta"]
-            record["inflow"][row] = w["lam"]
-            record["u_t"][row] = w["u_t"]
-            record["u_p"][row] = w["u_p"]
-            record["f_n"][row] = w["f_n"]
-            record["f_x"][row] = w["f_x"]
-            record["m_pitch"][row] = w["m_p"]
-            record["ds_active"][row] = use
-            record["reverse"][row] = w["u_t"] < 0.0
-            if y is not None and "model_outputs" in record:
-                record["model_outputs"][row] = y
-            record["hub"][row] = hub
-            record["beta"][row] = st.beta
-            record["theta_el"][row] = st.theta_el
-            record["m_beta"][row] = m_beta
-            record["m_theta"][row] = m_theta
-            record["blade_thrust"][row] = t_blade
+        tor = b.torsion
+        forcing = (
+            b.flap_inertia_kg_m2 * r.omega_rad_s**2,
+            self.k_over_i,
+            self.precone,
+            exact,
+            self.nu2,
+            self.es_over_i,
+            tor is not None,
+            tor.inertia_kg_m2 * r.omega_rad_s**2 if tor is not None else 1.0,
+        )
+        args = (kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing)
+        self._arguments = (ctl, args)
+        return args
+
+    def _aero(self, st: _March, ctl: Controls, psi: float, record: dict | None, row: int, full: bool = True):
+        """Loads at azimuth ``psi``: returns flap and torsion forcing per blade and the hub load sums.
+
+        ``record`` receives row ``row`` of the section and blade fields; with ``full`` false only those that the
+        convergence test of :meth:`solve` reads (flapping, hub loads, C_N), for a revolution that cannot be the
+        last one.
+        """
+        w = self._work
+        kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing = self._step_arguments(ctl)
+        psib = psi + self.blade_offset
+        _kinematics_kernel(
+            psib,
+            st.beta,
+            st.dbeta,
+            st.theta_el,
+            st.dtheta_el,
+            *kin_a,
+            *self._inflow_coefficients(st),
+            self._wake_inflow(st, psi),
+            *kin_b,
+            st.alpha_hist,
+            st.q_hist,
+            st.n_hist,
+            *kin_out,
+        )
+        u = w["u"]
+        if self.bank is None:
+            cl = cd = cm = w["zeros"]
+            y = None
+        else:
+            cl, cd, cm, _cn, _cc, _f, y = self.bank.evaluate(u, w["use"])
+        blade_sums = w["blade_sums"]
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, st.beta, *loads_c, hub)
+        f_beta, f_theta = np.empty(self.nb), np.empty(self.nb)
+        _forcing_kernel(blade_sums, st.beta, *forcing, f_beta, f_theta)
+        if record is not None:
+            has_y = y is not None and "model_outputs" in record
+            _record_kernel(
+                row,
+                full,
+                u,
+                w["nan"] if y is None else y[:, Y_F],
+                self._no_outputs[0] if y is None else y,
+                cd,
+                cm,
+                w["cl_eff"],
+                w["cn"],
+                w["cc"],
+                w["theta"],
+                w["lam"],
+                w["u_t"],
+                w["u_p"],
+                w["f_n"],
+                w["f_x"],
+                w["m_p"],
+                w["use"] if y is not None else w["false"],
+                hub,
+                st.beta,
+                st.theta_el,
+                blade_sums,
+                has_y,
+                record["model_outputs"] if has_y else self._no_outputs,
+                *(record[k] for k in _RECORD_ORDER),
+            )
         return f_beta, f_theta, hub
 
-    @staticmethod
-    def _newmark(y, dy, acc, f_next, k, c, h):
-        """Average-acceleration Newmark step of ``y'' + c y' + k y = f``: returns ``(y, y', y'')`` at the next step.
-
-        Per-blade arrays with scalar coefficients go through the compiled :func:`_newmark_kernel` (the same
-        operations in the same order, element by element: the same numbers, without a dozen small array
-        operations per azimuth step).
-        """
-        if isinstance(k, float) and isinstance(c, float) and isinstance(y, np.ndarray) and y.ndim == 1:
-            return _newmark_kernel(y, dy, acc, f_next, k, c, float(h))
-        a_next = (f_next - k * (y + h * dy + 0.25 * h * h * acc) - c * (dy + 0.5 * h * acc)) / (
-            1.0 + 0.5 * c * h + 0.25 * k * h * h
-        )
-        dy_next = dy + 0.5 * h * (acc + a_next)
-        y_next = y + h * dy + 0.25 * h * h * (acc + a_next)
-        return y_next, dy_next, a_next
-
     def _advance(self, st: _March, ctl: Controls, record, row, full: bool = True):
-        h = self.h
         tor = self.rotor.blade.torsion
         # 1. structure, with the forcing extrapolated from the two previous steps
-        f_ext = 2.0 * st.f_beta - st.f_beta_prev
-        st.beta, st.dbeta, _ = self._newmark(st.beta, st.dbeta, st.acc_beta, f_ext, self.nu2, 0.0, h)
-        if tor is not None:
+        if tor is None:
+            nu2_t, c_t = 0.0, 0.0
+        else:
             nu, zeta = tor.frequency_per_rev, tor.damping_ratio
-            g_ext = 2.0 * st.f_theta - st.f_theta_prev
-            st.theta_el, st.dtheta_el, _ = self._newmark(
-                st.theta_el, st.dtheta_el, st.acc_theta, g_ext, nu * nu, 2.0 * zeta * nu, h
+            nu2_t, c_t = nu * nu, 2.0 * zeta * nu
+        st.beta, st.dbeta = _extrapolated_newmark(
+            st.beta, st.dbeta, st.acc_beta, st.f_beta, st.f_beta_prev, self.nu2, 0.0, self.h
+        )
+        if tor is not None:
+            st.theta_el, st.dtheta_el = _extrapolated_newmark(
+                st.theta_el, st.dtheta_el, st.acc_theta, st.f_theta, st.f_theta_prev, nu2_t, c_t, self.h
             )
-        st.psi += h
+        st.psi += self.h
         # 2-4. kinematics, section aerodynamics, loads at the new azimuth
         f_beta, f_theta, hub = self._aero(st, ctl, st.psi, record, row, full)
         st.f_beta_prev, st.f_beta = st.f_beta, f_beta
         st.acc_beta = f_beta - self.nu2 * st.beta
         if tor is not None:
             st.f_theta_prev, st.f_theta = st.f_theta, f_theta
-            st.acc_theta = f_theta - nu * nu * st.theta_el - 2.0 * zeta * nu * st.dtheta_el
+            st.acc_theta = f_theta - nu2_t * st.theta_el - c_t * st.dtheta_el
         return hub
 
     def _start(self, st: _March, ctl: Controls):
@@ -730,17 +716,131 @@ class RotorSolver:
 
 
 @jit
-def _newmark_kernel(y, dy, acc, f_next, k, c, h):
-    """:meth:`RotorSolver._newmark` element by element (arrays of one value per blade, scalar ``k``, ``c``, ``h``)."""
+def _extrapolated_newmark(y, dy, acc, f, f_prev, k, c, h):
+    """One average-acceleration Newmark step of ``y'' + c y' + k y = f`` per blade (module docstring, step 1),
+    the forcing at the next step extrapolated linearly as ``2 f - f_prev``; returns the new ``(y, y')`` (the new
+    ``y''`` follows from the new forcing, :meth:`RotorSolver._advance`)."""
     n = y.shape[0]
-    y_next, dy_next, a_next = np.empty(n), np.empty(n), np.empty(n)
+    y_next, dy_next = np.empty(n), np.empty(n)
     den = 1.0 + 0.5 * c * h + 0.25 * k * h * h
     for i in range(n):
-        a = (f_next[i] - k * (y[i] + h * dy[i] + 0.25 * h * h * acc[i]) - c * (dy[i] + 0.5 * h * acc[i])) / den
-        a_next[i] = a
+        f_next = 2.0 * f[i] - f_prev[i]
+        a = (f_next - k * (y[i] + h * dy[i] + 0.25 * h * h * acc[i]) - c * (dy[i] + 0.5 * h * acc[i])) / den
         dy_next[i] = dy[i] + 0.5 * h * (acc[i] + a)
         y_next[i] = y[i] + h * dy[i] + 0.25 * h * h * (acc[i] + a)
-    return y_next, dy_next, a_next
+    return y_next, dy_next
+
+
+@jit
+def _forcing_kernel(
+    blade_sums, beta, flap_scale, k_over_i, precone, exact, nu2, es_over_i, torsion, torsion_scale, f_beta, f_theta
+):
+    """Flap and torsion forcing per blade from the span integrals of :func:`_loads_kernel`: the flap equation of
+    the module docstring divided by ``I_beta Omega^2`` (with ``exact`` kinematics its nonlinear restoring terms
+    on the right-hand side, against the linear ``nu_beta^2 beta`` of the Newmark rule), the quarter-chord moment
+    divided by ``I_theta Omega^2``."""
+    for k in range(beta.shape[0]):
+        fb = blade_sums[0, k] / flap_scale + k_over_i * precone
+        if exact:
+            bb = beta[k]
+            fb = fb + nu2 * bb - ((es_over_i + math.cos(bb)) * math.sin(bb) + k_over_i * bb)
+        f_beta[k] = fb
+        f_theta[k] = blade_sums[1, k] / torsion_scale if torsion else 0.0
+
+
+#: Order of the record fields after the model outputs in the arguments of :func:`_record_kernel`.
+_RECORD_ORDER = (*SECTION_FIELDS, "hub", "beta", "theta_el", "m_beta", "m_theta", "blade_thrust")
+
+
+@jit
+def _record_kernel(
+    row,
+    full,
+    u,
+    fsep,
+    y,
+    cd,
+    cm,
+    cl_eff,
+    cn,
+    cc,
+    theta,
+    lam,
+    ut,
+    up,
+    fn,
+    fx,
+    mp,
+    use,
+    hub,
+    beta,
+    theta_el,
+    blade_sums,
+    has_y,
+    model_outputs,
+    r_alpha,
+    r_mach,
+    r_speed,
+    r_cl,
+    r_cd,
+    r_cm,
+    r_cn,
+    r_cc,
+    r_f,
+    r_theta,
+    r_inflow,
+    r_ut,
+    r_up,
+    r_fn,
+    r_fx,
+    r_mp,
+    r_ds,
+    r_reverse,
+    r_hub,
+    r_beta,
+    r_theta_el,
+    r_m_beta,
+    r_m_theta,
+    r_thrust,
+):
+    """Row ``row`` of the record: :data:`SECTION_FIELDS`, the model outputs (with ``has_y``), the hub and blade
+    fields; with ``full`` false only C_N, the hub loads and the flapping (what the convergence test reads)."""
+    n = u.shape[0]
+    for i in range(n):
+        r_cn[row, i] = cn[i]
+    for j in range(hub.shape[0]):
+        r_hub[row, j] = hub[j]
+    for k in range(beta.shape[0]):
+        r_beta[row, k] = beta[k]
+    if not full:
+        return
+    for i in range(n):
+        r_alpha[row, i] = u[i, 0]
+        r_mach[row, i] = u[i, 5]
+        r_speed[row, i] = u[i, 4]
+        r_cl[row, i] = cl_eff[i]
+        r_cd[row, i] = cd[i]
+        r_cm[row, i] = cm[i]
+        r_cc[row, i] = cc[i]
+        r_f[row, i] = fsep[i]
+        r_theta[row, i] = theta[i]
+        r_inflow[row, i] = lam[i]
+        r_ut[row, i] = ut[i]
+        r_up[row, i] = up[i]
+        r_fn[row, i] = fn[i]
+        r_fx[row, i] = fx[i]
+        r_mp[row, i] = mp[i]
+        r_ds[row, i] = use[i]
+        r_reverse[row, i] = ut[i] < 0.0
+    if has_y:
+        for i in range(n):
+            for j in range(y.shape[1]):
+                model_outputs[row, i, j] = y[i, j]
+    for k in range(beta.shape[0]):
+        r_theta_el[row, k] = theta_el[k]
+        r_m_beta[row, k] = blade_sums[0, k]
+        r_m_theta[row, k] = blade_sums[1, k]
+        r_thrust[row, k] = blade_sums[2, k]
 
 
 @jit
