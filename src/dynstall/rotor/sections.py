@@ -165,10 +165,10 @@ class SectionBank:
     engine : {"numba", "python"}
     use_kernels : bool
         Step the sections with :class:`dynstall.kernels.Stepper` (batch stepping interface) instead of the
-        generated loops.  Same equations and bit-identical results (tested); at rotor sizes (a few hundred
-        sections) it was slower when measured (1.3 against 0.8 ms per azimuth step for 40 sections, the stepper's
-        per-call input checks), and it has no per-section restart, so the reverse-flow bypass re-initializes those
-        sections itself.
+        generated loops.  Same equations and bit-identical outputs (tested); the states of the sections outside
+        the model's domain differ (they are stepped with harmless rows and re-initialized when they come back).
+        Faster on the 160 sections of the C9017 example (``docs/rotor.md``, "Speed"); it has no per-section
+        restart, so the reverse-flow bypass re-initializes those sections itself.
     """
 
     def __init__(

@@ -87,8 +87,10 @@ class SolverSettings:
         Run even when the azimuth step exceeds the model's step limit at the fastest section.
     engine : {"numba", "python"}
     section_loops : {"generated", "batch-stepper"}
-        How the model steps the sections: the per-model loops of :func:`dynstall.rotor.sections.batch_functions`
-        (default) or :class:`dynstall.kernels.Stepper` (see :class:`~dynstall.rotor.sections.SectionBank`).
+        How the model steps the sections: :class:`dynstall.kernels.Stepper` (default; the generated loops for a
+        model the batch kernels cannot pack) or the per-model loops of
+        :func:`dynstall.rotor.sections.batch_functions` (see :class:`~dynstall.rotor.sections.SectionBank`).  The
+        maps are the same to the last bit (tested).
     """
 
     azimuth_step_deg: float = 1.0
@@ -105,7 +107,7 @@ class SolverSettings:
     pitch_rate: str = "geometric"
     allow_large_step: bool = False
     engine: str = "numba"
-    section_loops: str = "generated"
+    section_loops: str = "batch-stepper"
 
     def __post_init__(self):
         n = 360.0 / self.azimuth_step_deg if self.azimuth_step_deg > 0 else 0.0
