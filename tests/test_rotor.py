@@ -260,3 +260,40 @@ def test_low_thrust_models_stay_near_the_static_tables():
     assert np.min(f) > 0.85
     # the controls differ by the attached-flow lags only (fractions of a degree)
     assert abs(lb.controls.theta75_deg - static.controls.theta75_deg) < 0.5
+
+
+def _result_arrays(res):
+    out = {}
+    for group in ("maps", "blade", "hub", "coefficients", "flapping"):
+        for k, v in getattr(res, group).items():
+            out[f"{group}.{k}"] = np.asarray(v, dtype=float)
+    out["history"] = np.array([[h[k] for k in sorted(h)] for h in res.history], dtype=float)
+    return out
+
+
+@pytest.mark.parametrize(
+    "inflow, aerodynamics, kinematics",
+    [("drees", "tables", "exact"), ("peters-he", "tables", "small-angle"), ("drees", "linear", "exact")],
+)
+def test_compiled_revolution_equals_the_step_by_step_path(
+    shipped_family, monkeypatch, inflow, aerodynamics, kinematics
+):
+    """The static tables and the linear mode march a revolution in one compiled loop (RotorSolver.compiled_march);
+    it gives the numbers of the step-by-step path of RotorSolver._advance (torsion included), cold and warm."""
+    rotor = _rotor(shipped_family, n_stations=5, nb=3, torsion=Torsion(4.1, 1.6, 0.03))
+    cond = FlightCondition(advance_ratio=0.35, shaft_tilt_deg=-6.0)  # with reverse flow
+    s = SolverSettings(
+        azimuth_step_deg=5.0, max_revolutions=4, min_revolutions=2, aerodynamics=aerodynamics, kinematics=kinematics
+    )
+    out = {}
+    for compiled in (True, False):
+        monkeypatch.setattr(RotorSolver, "compiled_march", compiled)
+        solver = RotorSolver(rotor, cond, Inflow(inflow), model=None, settings=s)
+        a = _result_arrays(solver.solve(Controls(9, 1, -8), warm=False))
+        b = _result_arrays(solver.solve(Controls(9.5, 1.2, -7.5)))
+        out[compiled] = (a, b)
+    assert out[True][0]["maps.reverse"].any()
+    for got, want in zip(out[True], out[False], strict=True):
+        assert got.keys() == want.keys()
+        for k in want:
+            np.testing.assert_allclose(got[k], want[k], rtol=1e-12, atol=1e-12, err_msg=k)

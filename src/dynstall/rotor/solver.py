@@ -43,12 +43,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ParameterError
-from ..models.base import Y_F
+from ..models.base import U_MACH, Y_CD, Y_CL, Y_CM, Y_F
 from ..numerics import jit
 from .geometry import DEG, Controls, FlightCondition, Rotor
 from .inflow import Inflow, InflowState
 from .results import RotorResult, first_harmonics
-from .sections import SectionBank
+from .sections import SectionBank, static_lookup
 
 SPEED_FLOOR = 0.01
 
@@ -617,6 +617,88 @@ class RotorSolver:
             st.acc_theta = f_theta - nu2_t * st.theta_el - c_t * st.dtheta_el
         return hub
 
+    #: March the static tables (one airfoil) and the linear mode a revolution at a time in one compiled loop
+    #: (:func:`_march_static`; False: step by step through :meth:`_advance`, the same numbers).
+    compiled_march = True
+
+    def _revolution(self, st: _March, ctl: Controls, record: dict, full: bool) -> None:
+        """One revolution of :meth:`_advance` steps (rows 0 .. steps - 1 of ``record``)."""
+        nps = self.settings.steps_per_rev
+        bank = self.bank
+        static = bank is None or (not bank.has_model and len(bank.tables) == 1)
+        if not (self.compiled_march and static):
+            for j in range(nps):
+                self._advance(st, ctl, record, j, full)
+            return
+        w = self._work
+        kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing = self._step_arguments(ctl)
+        if self.wake is not None or self.peters_he is not None:
+            lam_extra = np.empty((nps, self.n))
+            psi = st.psi
+            for j in range(nps):
+                psi += self.h
+                lam_extra[j] = self._wake_inflow(st, psi)
+        else:
+            lam_extra = w["zeros"][None, :]
+        if bank is None:
+            tables = None
+            tables_y = self._no_outputs[0]
+        else:
+            tab = bank.tables[0]
+            if bank._all is None:
+                bank._all = np.arange(bank.n, dtype=np.int64)
+            tables = (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm, bank._all)
+            tables_y = bank.Y
+        tor = self.rotor.blade.torsion
+        nu2_t = c_t = 0.0
+        if tor is not None:
+            nu, zeta = tor.frequency_per_rev, tor.damping_ratio
+            nu2_t, c_t = nu * nu, 2.0 * zeta * nu
+        out = _march_static(
+            nps,
+            st.psi,
+            self.h,
+            self.blade_offset,
+            st.beta,
+            st.dbeta,
+            st.acc_beta,
+            st.f_beta,
+            st.f_beta_prev,
+            st.theta_el,
+            st.dtheta_el,
+            st.acc_theta,
+            st.f_theta,
+            st.f_theta_prev,
+            self.nu2,
+            tor is not None,
+            nu2_t,
+            c_t,
+            lam_extra,
+            lam_extra.shape[0] == nps,
+            *self._inflow_coefficients(st),
+            kin_a,
+            kin_b,
+            st.alpha_hist,
+            st.q_hist,
+            st.n_hist,
+            kin_out,
+            tables,
+            tables_y,
+            loads_a,
+            w["zeros"],
+            loads_b,
+            loads_c,
+            forcing,
+            full,
+            w["nan"],
+            self._no_outputs,
+            w["false"],
+            tuple(record[k] for k in _RECORD_ORDER),
+        )
+        st.psi, st.beta, st.dbeta, st.acc_beta, st.f_beta, st.f_beta_prev = out[:6]
+        if tor is not None:
+            st.theta_el, st.dtheta_el, st.acc_theta, st.f_theta, st.f_theta_prev = out[6:]
+
     def _start(self, st: _March, ctl: Controls):
         """Loads at the initial azimuth (models initialized at their steady state) to seed the forcing history."""
         f_beta, f_theta, _ = self._aero(st, ctl, st.psi, None, 0)
@@ -668,8 +750,7 @@ class RotorSolver:
         for rev in range(1, s.max_revolutions + 1):
             # an earlier revolution is never the one returned (but a wake needs every revolution's circulation)
             full = rev >= s.min_revolutions or self.wake is not None or self.peters_he is not None
-            for j in range(nps):
-                self._advance(st, controls, rec, j, full)
+            self._revolution(st, controls, rec, full)
             st.revolutions += 1
             psi = st.psi - self.h * (nps - 1 - np.arange(nps))
             harm = first_harmonics(rec["beta"], psi[:, None] + self.blade_offset[None, :])
@@ -843,6 +924,133 @@ def _record_kernel(
         r_m_beta[row, k] = blade_sums[0, k]
         r_m_theta[row, k] = blade_sums[1, k]
         r_thrust[row, k] = blade_sums[2, k]
+
+
+@jit
+def _march_static(
+    n_steps,
+    psi,
+    h,
+    blade_offset,
+    beta,
+    dbeta,
+    acc_beta,
+    f_beta,
+    f_beta_prev,
+    theta_el,
+    dtheta_el,
+    acc_theta,
+    f_theta,
+    f_theta_prev,
+    nu2,
+    torsion,
+    nu2_t,
+    c_t,
+    lam_extra,
+    per_step,
+    lam0,
+    lamc,
+    lams,
+    kin_a,
+    kin_b,
+    alpha_hist,
+    q_hist,
+    n_hist,
+    kin_out,
+    tables,
+    tables_y,
+    loads_a,
+    zeros,
+    loads_b,
+    loads_c,
+    forcing,
+    full,
+    nan,
+    no_outputs,
+    false,
+    record,
+):
+    """``n_steps`` azimuth steps of :meth:`RotorSolver._advance` in one compiled loop, for the static tables (one
+    airfoil) or the linear mode (``tables`` None): the same kernels in the same order, so the same numbers.
+
+    ``lam_extra`` holds the wake or Peters-He inflow of every step (``per_step``) or one row of zeros.  Returns
+    the state that :meth:`RotorSolver._advance` leaves in the :class:`_March` (``psi`` and the per-blade arrays).
+    """
+    u, use = kin_out[0], kin_out[6]
+    for j in range(n_steps):
+        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
+        if torsion:
+            theta_el, dtheta_el = _extrapolated_newmark(
+                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
+            )
+        psi += h
+        psib = psi + blade_offset
+        lam_row = lam_extra[j] if per_step else lam_extra[0]
+        _kinematics_kernel(
+            psib,
+            beta,
+            dbeta,
+            theta_el,
+            dtheta_el,
+            *kin_a,
+            lam0,
+            lamc,
+            lams,
+            lam_row,
+            *kin_b,
+            alpha_hist,
+            q_hist,
+            n_hist,
+            *kin_out,
+        )
+        if tables is None:
+            cl = cd = cm = zeros
+            y = no_outputs[0]
+            fsep = nan
+            flags = false
+        else:
+            y = tables_y
+            static_lookup(u[:, 0], u[:, U_MACH], *tables, y)
+            cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
+            fsep = y[:, Y_F]
+            flags = use
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
+        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
+        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        _record_kernel(
+            j,
+            full,
+            u,
+            fsep,
+            y,
+            cd,
+            cm,
+            loads_c[15],
+            loads_c[13],
+            loads_c[14],
+            loads_b[3],
+            loads_b[4],
+            loads_b[5],
+            loads_b[6],
+            loads_c[10],
+            loads_c[11],
+            loads_c[12],
+            flags,
+            hub,
+            beta,
+            theta_el,
+            loads_c[16],
+            False,
+            no_outputs,
+            *record,
+        )
+        f_beta_prev, f_beta = f_beta, fb_new
+        acc_beta = fb_new - nu2 * beta
+        if torsion:
+            f_theta_prev, f_theta = f_theta, ft_new
+            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+    return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
 
 
 @jit
