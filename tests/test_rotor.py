@@ -297,3 +297,28 @@ def test_compiled_revolution_equals_the_step_by_step_path(
         assert got.keys() == want.keys()
         for k in want:
             np.testing.assert_allclose(got[k], want[k], rtol=1e-12, atol=1e-12, err_msg=k)
+
+
+@pytest.mark.parametrize("inflow", ["drees", "rigid-wake"])
+def test_compiled_model_revolution_equals_the_step_by_step_path(shipped_family, monkeypatch, inflow):
+    """With a dynamic stall model and the batch stepper, a revolution is one call of a generated compiled loop
+    (RotorSolver.compiled_march); the maps, loads and histories are those of the step-by-step path, cold and warm,
+    with reverse flow, restarts of the model sections and torsion."""
+    from dynstall.rotor.solver import _model_march
+
+    rotor = _rotor(shipped_family, n_stations=5, nb=3, torsion=Torsion(4.1, 1.6, 0.03))
+    cond = FlightCondition(advance_ratio=0.35, shaft_tilt_deg=-6.0)
+    s = SolverSettings(azimuth_step_deg=2.0, max_revolutions=3, min_revolutions=2)
+    out = {}
+    for compiled in (True, False):
+        monkeypatch.setattr(RotorSolver, "compiled_march", compiled)
+        solver = RotorSolver(rotor, cond, Inflow(inflow), model="beddoes-leishman", settings=s)
+        assert _model_march(solver.bank) is not None
+        a = _result_arrays(solver.solve(Controls(9, 1, -8), warm=False))
+        b = _result_arrays(solver.solve(Controls(9.5, 1.2, -7.5)))
+        out[compiled] = (a, b)
+    assert out[True][0]["maps.reverse"].any() and not out[True][0]["maps.ds_active"].all()
+    for got, want in zip(out[True], out[False], strict=True):
+        assert got.keys() == want.keys()
+        for k in want:
+            np.testing.assert_allclose(got[k], want[k], rtol=1e-12, atol=1e-12, err_msg=k)

@@ -321,11 +321,15 @@ class SectionBank:
         if self.has_model:
             bad = _first_nonfinite(y, Y_F)  # C_N, C_C, C_L, C_D, C_M
             if bad >= 0:
-                raise SimulationError(
-                    f"{self.model_name} produced a non-finite load at section {bad} (alpha = "
-                    f"{math.degrees(u[bad, 0]):g} deg, speed = {u[bad, U_SPEED]:g} m/s, dt = {u[bad, U_DT]:g} s)"
-                )
+                self.raise_non_finite(bad, u)
         return y[:, Y_CL], y[:, Y_CD], y[:, Y_CM], y[:, Y_CN], y[:, Y_CC], y[:, Y_F], y
+
+    def raise_non_finite(self, bad: int, u: np.ndarray) -> None:
+        """Raise the error of a non-finite load of the model at section ``bad`` (input rows ``u``)."""
+        raise SimulationError(
+            f"{self.model_name} produced a non-finite load at section {bad} (alpha = "
+            f"{math.degrees(u[bad, 0]):g} deg, speed = {u[bad, U_SPEED]:g} m/s, dt = {u[bad, U_DT]:g} s)"
+        )
 
     _index = None
     _all = None

@@ -38,19 +38,24 @@ enters the thrust test.  The solution is reported as not converged (never hidden
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import ParameterError
-from ..models.base import U_MACH, Y_CD, Y_CL, Y_CM, Y_F
+from ..kernels.inputs import STEP_OK
+from ..models.base import U_DT, U_MACH, U_SPEED, Y_CD, Y_CL, Y_CM, Y_F
 from ..numerics import jit
 from .geometry import DEG, Controls, FlightCondition, Rotor
 from .inflow import Inflow, InflowState
 from .results import RotorResult, first_harmonics
-from .sections import SectionBank, static_lookup
+from .sections import SectionBank, _first_nonfinite, _harmless_rows, _partition, static_lookup
 
 SPEED_FLOOR = 0.01
+
+#: Bound in the generated module of :func:`_model_march` (its template :func:`_march_model` never runs here).
+_model_step = _model_init = None
 
 
 @dataclass(frozen=True)
@@ -626,36 +631,34 @@ class RotorSolver:
         nps = self.settings.steps_per_rev
         bank = self.bank
         static = bank is None or (not bank.has_model and len(bank.tables) == 1)
-        if not (self.compiled_march and static):
+        march = None
+        if self.compiled_march and not static and bank.has_model:
+            march = _model_march(bank)
+        if not self.compiled_march or not (static or march is not None):
             for j in range(nps):
                 self._advance(st, ctl, record, j, full)
             return
+        first = 0
+        if march is not None and not bank._kernel_started:
+            self._advance(st, ctl, record, 0, full)  # the batch stepper starts from Python (Stepper.start)
+            first = 1
         w = self._work
         kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing = self._step_arguments(ctl)
         if self.wake is not None or self.peters_he is not None:
-            lam_extra = np.empty((nps, self.n))
+            lam_extra = np.empty((nps - first, self.n))
             psi = st.psi
-            for j in range(nps):
+            for j in range(nps - first):
                 psi += self.h
                 lam_extra[j] = self._wake_inflow(st, psi)
         else:
             lam_extra = w["zeros"][None, :]
-        if bank is None:
-            tables = None
-            tables_y = self._no_outputs[0]
-        else:
-            tab = bank.tables[0]
-            if bank._all is None:
-                bank._all = np.arange(bank.n, dtype=np.int64)
-            tables = (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm, bank._all)
-            tables_y = bank.Y
         tor = self.rotor.blade.torsion
         nu2_t = c_t = 0.0
         if tor is not None:
             nu, zeta = tor.frequency_per_rev, tor.damping_ratio
             nu2_t, c_t = nu * nu, 2.0 * zeta * nu
-        out = _march_static(
-            nps,
+        common = (
+            nps - first,
             st.psi,
             self.h,
             self.blade_offset,
@@ -674,7 +677,7 @@ class RotorSolver:
             nu2_t,
             c_t,
             lam_extra,
-            lam_extra.shape[0] == nps,
+            self.wake is not None or self.peters_he is not None,
             *self._inflow_coefficients(st),
             kin_a,
             kin_b,
@@ -682,19 +685,61 @@ class RotorSolver:
             st.q_hist,
             st.n_hist,
             kin_out,
-            tables,
-            tables_y,
-            loads_a,
-            w["zeros"],
-            loads_b,
-            loads_c,
-            forcing,
-            full,
-            w["nan"],
-            self._no_outputs,
-            w["false"],
-            tuple(record[k] for k in _RECORD_ORDER),
         )
+        fields = tuple(record[k][first:] for k in _RECORD_ORDER)
+        if bank is None or not bank.has_model:
+            if bank is None:
+                tables, tables_y = None, self._no_outputs[0]
+            else:
+                tab = bank.tables[0]
+                if bank._all is None:
+                    bank._all = np.arange(bank.n, dtype=np.int64)
+                tables, tables_y = (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm, bank._all), bank.Y
+            out = _march_static(
+                *common,
+                tables,
+                tables_y,
+                loads_a,
+                w["zeros"],
+                loads_b,
+                loads_c,
+                forcing,
+                full,
+                w["nan"],
+                self._no_outputs,
+                w["false"],
+                fields,
+            )
+        else:
+            tab = bank.tables[0]
+            if bank._index is None:
+                bank._index = np.empty((3, bank.n), dtype=np.int64)
+            if bank._rows is None:
+                bank._rows = np.empty_like(w["u"])
+            status = np.zeros(3, dtype=np.int64)
+            out = march(
+                *common,
+                (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm),
+                loads_a,
+                loads_b,
+                loads_c,
+                forcing,
+                full,
+                fields,
+                record["model_outputs"][first:],
+                bank.groups[0][0],
+                bank.X,
+                bank.Y,
+                bank.active,
+                bank._index,
+                bank._rows,
+                bank.stepper.numba_step().data,
+                status,
+            )
+            if status[0] == 1:
+                bank.stepper.check(int(status[1]), dt=self.dt)
+            elif status[0] == 2:
+                bank.raise_non_finite(int(status[1]), w["u"])
         st.psi, st.beta, st.dbeta, st.acc_beta, st.f_beta, st.f_beta_prev = out[:6]
         if tor is not None:
             st.theta_el, st.dtheta_el, st.acc_theta, st.f_theta, st.f_theta_prev = out[6:]
@@ -1051,6 +1096,190 @@ def _march_static(
             f_theta_prev, f_theta = f_theta, ft_new
             acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
     return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
+
+
+def _march_model(
+    n_steps,
+    psi,
+    h,
+    blade_offset,
+    beta,
+    dbeta,
+    acc_beta,
+    f_beta,
+    f_beta_prev,
+    theta_el,
+    dtheta_el,
+    acc_theta,
+    f_theta,
+    f_theta_prev,
+    nu2,
+    torsion,
+    nu2_t,
+    c_t,
+    lam_extra,
+    per_step,
+    lam0,
+    lamc,
+    lams,
+    kin_a,
+    kin_b,
+    alpha_hist,
+    q_hist,
+    n_hist,
+    kin_out,
+    tables,
+    loads_a,
+    loads_b,
+    loads_c,
+    forcing,
+    full,
+    record,
+    model_outputs,
+    kp,
+    x_states,
+    y,
+    active,
+    index,
+    rows,
+    step_data,
+    status,
+):
+    """``n_steps`` azimuth steps of :meth:`RotorSolver._advance` with a dynamic stall model in one compiled loop:
+    the section bank's batch-stepper path (:meth:`~dynstall.rotor.sections.SectionBank.evaluate`) with the same
+    kernels in the same order, so the same numbers.
+
+    The template of the generated module of :func:`_model_march` (``_model_step`` the compiled step of the batch
+    stepper, :meth:`dynstall.kernels.Stepper.numba_step`, which needs a started stepper; ``_model_init`` the model's
+    ``init_many``).  ``status`` receives ``(0, 0, 0)``, or where the loop stopped:
+    ``(1, code, step)`` for a step the batch stepper refused, ``(2, section, step)`` for a non-finite load.
+    """
+    u, use = kin_out[0], kin_out[6]
+    status[0] = 0
+    for j in range(n_steps):
+        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
+        if torsion:
+            theta_el, dtheta_el = _extrapolated_newmark(
+                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
+            )
+        psi += h
+        psib = psi + blade_offset
+        lam_row = lam_extra[j] if per_step else lam_extra[0]
+        _kinematics_kernel(
+            psib,
+            beta,
+            dbeta,
+            theta_el,
+            dtheta_el,
+            *kin_a,
+            lam0,
+            lamc,
+            lams,
+            lam_row,
+            *kin_b,
+            alpha_hist,
+            q_hist,
+            n_hist,
+            *kin_out,
+        )
+        n_start, _n_cont, n_static = _partition(use, active, False, index)
+        _harmless_rows(u, use, rows)
+        code = _model_step(
+            step_data, rows[0, U_DT], rows[:, 0], rows[:, U_SPEED], rows[:, U_MACH], rows[:, 1], rows[:, 2], rows[:, 3],
+            True,
+        )  # fmt: skip
+        if code != STEP_OK:
+            status[0], status[1], status[2] = 1, code, j
+            break
+        if n_start > 0:
+            _model_init(kp, x_states, u, y, index[0, :n_start])
+        if n_static > 0:
+            static_lookup(u[:, 0], u[:, U_MACH], *tables, index[2, :n_static], y)
+        bad = _first_nonfinite(y, Y_F)
+        if bad >= 0:
+            status[0], status[1], status[2] = 2, bad, j
+            break
+        cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
+        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
+        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        _record_kernel(
+            j, full, u, y[:, Y_F], y, cd, cm, loads_c[15], loads_c[13], loads_c[14], loads_b[3], loads_b[4],
+            loads_b[5], loads_b[6], loads_c[10], loads_c[11], loads_c[12], use, hub, beta, theta_el, loads_c[16], True,
+            model_outputs, *record,
+        )  # fmt: skip
+        f_beta_prev, f_beta = f_beta, fb_new
+        acc_beta = fb_new - nu2 * beta
+        if torsion:
+            f_theta_prev, f_theta = f_theta, ft_new
+            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+    return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
+
+
+#: The names the generated module of :func:`_model_march` takes from this module and :mod:`.sections`.
+_MARCH_NAMES = (
+    "_extrapolated_newmark",
+    "_kinematics_kernel",
+    "_loads_kernel",
+    "_forcing_kernel",
+    "_record_kernel",
+)
+_MARCH_SECTION_NAMES = ("_partition", "_harmless_rows", "_first_nonfinite", "static_lookup")
+_MARCHES: dict = {}
+
+
+def _model_march(bank: SectionBank):
+    """The compiled model march (:func:`_march_model` in a generated module around the bank's batch stepper and the
+    model's ``init_many``), or None where it does not apply (no batch stepper, several airfoils or chords, a model
+    with flap inputs, no generated harness module, ``DYNSTALL_NO_JIT``).
+
+    Generated like the kernels of :mod:`dynstall.kernels.codegen` into the private cache folder, so that numba
+    caches it on disk; its name carries a hash of its text.
+    """
+    import hashlib
+    import inspect
+
+    from ..numerics import NO_JIT
+
+    st = bank.stepper
+    if NO_JIT or st is None or st.flap_input or len(bank.groups) != 1 or len(bank.tables) != 1:
+        return None
+    init = bank.init_many
+    step_mod = getattr(getattr(st.numba_step().function, "py_func", None), "__module__", None)
+    init_mod = getattr(getattr(init, "py_func", None), "__module__", None)
+    if step_mod is None or init_mod is None or not init_mod.startswith("dynstall_harness_"):
+        return None
+    key = (step_mod, init_mod)
+    if key in _MARCHES:
+        return _MARCHES[key]
+    import numba
+
+    from ..kernels.cache import load_module
+    from ..kernels.codegen import cache_dir
+
+    body = inspect.getsource(_march_model)
+    head = (
+        '"""The rotor march of dynstall.rotor.solver around one batch kernel (generated; do not edit)."""\n\n'
+        "import numpy as np\n\n"
+        "from dynstall.kernels.inputs import STEP_OK\n"
+        "from dynstall.models.base import U_DT, U_MACH, U_SPEED, Y_CD, Y_CL, Y_CM, Y_F\n"
+        "from dynstall.numerics import jit\n"
+        f"from dynstall.rotor.sections import {', '.join(_MARCH_SECTION_NAMES)}\n"
+        f"from dynstall.rotor.solver import {', '.join(_MARCH_NAMES)}\n"
+        f"from {step_mod} import {st.numba_step().function.py_func.__name__} as _model_step\n"
+        f"from {init_mod} import init_many as _model_init\n\n\n"
+    )
+    src = head + "@jit\n" + body
+    digest = hashlib.sha1(
+        (
+            src + inspect.getsource(sys.modules[__name__]) + inspect.getsource(sys.modules[SectionBank.__module__])
+        ).encode()
+        + repr((numba.__version__, sys.version_info[:2])).encode()
+    ).hexdigest()[:20]
+    mod = load_module(f"dynstall_rotor_march_{digest}", cache_dir(), src)
+    _MARCHES[key] = mod._march_model
+    return _MARCHES[key]
 
 
 @jit
