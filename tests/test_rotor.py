@@ -228,6 +228,11 @@ def test_netcdf_round_trip(tmp_path, static_result):
     np.testing.assert_allclose(ds["cnm2"].values, res.maps["cnm2"])
     np.testing.assert_allclose(ds["psi_deg"].values, res.psi_deg)
     assert ds.attrs["model"] == "static" and ds.attrs["coef_ct_sigma"] == pytest.approx(res.coefficients["ct_sigma"])
+    # written without xarray: xarray reads back the dataset that its own writer gives
+    res.to_xarray().to_netcdf(tmp_path / "by_xarray.nc", engine="h5netcdf")
+    with xr.open_dataset(tmp_path / "by_xarray.nc", engine="h5netcdf") as ref:
+        xr.testing.assert_identical(ds, ref)
+        assert all(ds[k].encoding.get("_FillValue") is not None for k in ds.variables)
     ds.close()
 
 

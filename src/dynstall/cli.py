@@ -774,8 +774,8 @@ def rotor(case, model_name, out_dir, no_plot):
     """Trim and solve the rotor of CASE (a rotor TOML file, see dynstall.rotor.config) with its model.
 
     Writes OUT/maps.csv (disk maps of the reference blade: alpha, Mach, C_N, C_M, C_N M^2, C_M M^2, ...),
-    OUT/blade.csv (flapping and loads by azimuth), OUT/history.csv, OUT/summary.json, OUT/rotor.nc (when xarray and
-    h5netcdf are installed: the netcdf extra) and the disk plots OUT/disk_cnm2.png, OUT/disk_cmm2.png.
+    OUT/blade.csv (flapping and loads by azimuth), OUT/history.csv, OUT/summary.json, OUT/rotor.nc (when h5netcdf
+    is installed: the netcdf extra) and the disk plots OUT/disk_cnm2.png, OUT/disk_cmm2.png.
     """
     from .rotor import load_rotor_case
 

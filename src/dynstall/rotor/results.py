@@ -343,12 +343,9 @@ class RotorResult:
         out.append(p)
         return out
 
-    def to_xarray(self):
-        """An ``xarray.Dataset`` with dimensions ``psi_deg`` and ``r_R`` (needs the ``netcdf`` extra)."""
-        try:
-            import xarray as xr
-        except ImportError as exc:  # pragma: no cover - depends on the environment
-            raise ImportError("to_xarray() needs xarray: pip install 'dynstall[netcdf]'") from exc
+    def _dataset(self) -> tuple[dict, dict, dict]:
+        """``(data, coords, attrs)`` of :meth:`to_xarray` and :meth:`to_netcdf`: the variables as
+        ``name: (dimensions, float array)``, the coordinates ``psi_deg``, ``r_R`` and the global attributes."""
         data = {k: (("psi_deg", "r_R"), np.asarray(v, dtype=float)) for k, v in self.maps.items()}
         for k, v in self.blade.items():
             data[f"blade_{k}"] = (("psi_deg",), np.asarray(v, dtype=float))
@@ -361,12 +358,36 @@ class RotorResult:
         attrs["converged"] = int(self.converged)
         c = self.controls
         attrs.update(theta75_deg=c.theta75_deg, theta1c_deg=c.theta1c_deg, theta1s_deg=c.theta1s_deg)
-        return xr.Dataset(data, coords={"psi_deg": self.psi_deg, "r_R": self.r}, attrs=attrs)
+        coords = {"psi_deg": np.asarray(self.psi_deg, dtype=float), "r_R": np.asarray(self.r, dtype=float)}
+        return data, coords, attrs
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` with dimensions ``psi_deg`` and ``r_R`` (needs the ``netcdf`` extra)."""
+        try:
+            import xarray as xr
+        except ImportError as exc:  # pragma: no cover - depends on the environment
+            raise ImportError("to_xarray() needs xarray: pip install 'dynstall[netcdf]'") from exc
+        data, coords, attrs = self._dataset()
+        return xr.Dataset(data, coords=coords, attrs=attrs)
 
     def to_netcdf(self, path: str | Path) -> Path:
-        """Write the :meth:`to_xarray` dataset as netCDF (h5netcdf engine)."""
+        """Write the :meth:`to_xarray` dataset as netCDF-4 with ``h5netcdf`` (the ``netcdf`` extra).
+
+        Written by ``h5netcdf`` directly, as ``xarray.Dataset.to_netcdf(engine="h5netcdf")`` writes it (the same
+        dimensions, coordinate variables, ``_FillValue`` NaN and attributes; ``xarray.open_dataset`` reads back
+        the same dataset, tested), without importing xarray and pandas (a second or more of a short run).
+        """
+        try:
+            import h5netcdf
+        except ImportError as exc:  # pragma: no cover - depends on the environment
+            raise ImportError("to_netcdf() needs h5netcdf: pip install 'dynstall[netcdf]'") from exc
         p = Path(path)
-        self.to_xarray().to_netcdf(p, engine="h5netcdf")
+        data, coords, attrs = self._dataset()
+        with h5netcdf.File(p, "w") as f:
+            f.dimensions = {k: v.size for k, v in coords.items()}
+            for k, v in {**{k: ((k,), v) for k, v in coords.items()}, **data}.items():
+                f.create_variable(k, v[0], data=v[1], fillvalue=np.nan)
+            f.attrs.update(attrs)
         return p
 
     # ---------------------------------------------------------------------------------------------- plots
