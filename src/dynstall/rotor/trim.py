@@ -214,8 +214,10 @@ def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=No
 
     ``jac`` (optional): the Jacobian of the full residual in ``(theta75, theta1c, theta1s)`` at ``u`` (the one
     that declared the saturation).  Its flapping block starts the flapping trim at the first collective, and each
-    later collective starts from the flapping Jacobian (Broyden-updated) of the previous one; its collective column
-    predicts the cyclic at a new collective from the nearest trimmed point (first-order in the collective change).
+    later collective starts from the flapping Jacobian (Broyden-updated) of the previous one.  The cyclic at a new
+    collective is predicted from the trimmed points: interpolated (or extrapolated) through the two or three nearest
+    in collective, or with one point, to first order with the collective column of ``jac``; the march starts from
+    the periodic state of the nearest trimmed point.
     A prediction only saves iterations: each point is trimmed to the flapping tolerance, and a line search that
     fails with the carried Jacobian gets a fresh finite-difference one (:func:`_newton`).
     """
@@ -229,14 +231,19 @@ def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=No
         if key not in pts:
             v = u.copy()
             v[0] = theta
-            if pts and full is not None:  # cyclic predicted from the nearest trimmed point
-                near = min(pts.values(), key=lambda p: abs(p[1][0] - theta))[1]
-                v[1:] = near[1:] - np.linalg.solve(full[1:, 1:], full[1:, 0] * (theta - near[0]))
-            res0 = _solve(solver, make(v), solver.snapshot())
+            ranked = sorted(pts.values(), key=lambda p: abs(p[1][0] - theta))
+            near = [p[1] for p in ranked[:3]]
+            if len(near) >= 2:  # cyclic interpolated (extrapolated) from the trimmed points nearest in collective
+                th_k = np.array([c[0] for c in near])
+                for i in (1, 2):
+                    v[i] = np.polyval(np.polyfit(th_k, [c[i] for c in near], len(near) - 1), theta)
+            elif near and full is not None:  # first order from the nearest trimmed point with the Jacobian
+                v[1:] = near[0][1:] - np.linalg.solve(full[1:, 1:], full[1:, 0] * (theta - near[0][0]))
+            res0 = _solve(solver, make(v), ranked[0][4] if ranked else solver.snapshot())
             v, res1, _, jac1, _, _ = _newton(solver, make, flap, v, res0, note, jac=carried[0], stage=stage)
             if jac1 is not None:
                 carried[0] = jac1
-            pts[key] = (res1.coefficients["ct_sigma"], v, res1, jac1)
+            pts[key] = (res1.coefficients["ct_sigma"], v, res1, jac1, solver.snapshot())
         return pts[key]
 
     th = u[0]
@@ -253,7 +260,7 @@ def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=No
     curv = c_plus - 2 * c0 + c_minus
     th_best = th + (0.5 * step * (c_minus - c_plus) / curv if curv < 0 else 0.0)
     th_best = float(np.clip(th_best, th - step, th + step))
-    ct, v, res1, jac1 = at(th_best)
+    ct, v, res1, jac1, _ = at(th_best)
     return v, res1, flap.residual(res1), jac1
 
 
