@@ -1335,16 +1335,20 @@ def _kinematics_kernel(
     Updates the per-section histories of alpha and q used for the backward-difference rates.
     """
     n = x.shape[0]
+    k_trig = -1  # the blade whose azimuth and flap functions are below (sections run blade by blade)
+    ps = cps = sps = cb = sb = 0.0
     for i in range(n):
         k = i // ns
-        ps = psib[k]
-        cps = math.cos(ps)
-        sps = math.sin(ps)
+        if k != k_trig:
+            k_trig = k
+            ps = psib[k]
+            cps = math.cos(ps)
+            sps = math.sin(ps)
+            cb = math.cos(beta[k])
+            sb = math.sin(beta[k])
         lam = lam0 + x[i] * (lamc * cps + lams * sps) + lam_extra[i]
         xe = x[i] - e
         if exact:
-            cb = math.cos(beta[k])
-            sb = math.sin(beta[k])
             ut = e + xe * cb + mu * sps  # exact rigid-blade components (J80 ch. 5)
             up = lam * cb + mu * cps * sb + xe * dbeta[k]
         else:
@@ -1441,8 +1445,20 @@ def _loads_kernel(
     n = x.shape[0]
     blade_sums[:, :] = 0.0
     hub[:] = 0.0
+    k_trig = -1  # the blade whose azimuth and flap functions are below (sections run blade by blade)
+    cb = sb = cps = sps = 0.0
     for i in range(n):
         k = i // ns
+        if k != k_trig:
+            k_trig = k
+            if exact:
+                cb = math.cos(beta[k])
+                sb = math.sin(beta[k])
+            else:
+                cb = 1.0
+                sb = beta[k]
+            cps = math.cos(psib[k])
+            sps = math.sin(psib[k])
         alpha = u[i, 0]
         speed = u[i, 4]
         q_dyn = 0.5 * rho * speed * speed
@@ -1476,14 +1492,6 @@ def _loads_kernel(
         m_p[i] = mp
         w = dx[i] * radius
         xe = x[i] - e
-        if exact:
-            cb = math.cos(beta[k])
-            sb = math.sin(beta[k])
-        else:
-            cb = 1.0
-            sb = beta[k]
-        cps = math.cos(psib[k])
-        sps = math.sin(psib[k])
         d_t = fn * cb * w
         blade_sums[0, k] += fn * xe * radius * w
         blade_sums[1, k] += mp * w
