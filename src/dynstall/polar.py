@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from pathlib import Path
 
 import numpy as np
@@ -83,6 +83,18 @@ class SeparationTable:
 _EXPONENTIAL_FIT_VERSION = 1
 
 
+@cache
+def _scipy_version() -> str:
+    """scipy's version (part of the key of the kept fits), read from the package metadata once per process (each
+    read takes milliseconds)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("scipy")
+    except PackageNotFoundError:  # pragma: no cover - scipy is a dependency
+        return "?"
+
+
 def _exponential_fit(xs: np.ndarray, fs: np.ndarray, a1_guess: float) -> tuple[float, float, float, float]:
     """``(a1, s1, s2, rms)`` of the bounded least-squares fit of :meth:`Polar.fit_f_exponential` to the points
     ``(xs, fs)`` (offsets from the zero-lift angle [rad], separation points) from the start ``a1_guess``.
@@ -91,14 +103,9 @@ def _exponential_fit(xs: np.ndarray, fs: np.ndarray, a1_guess: float) -> tuple[f
     than a short run takes, so its numbers are kept on disk (:func:`dynstall.kernels.cache.cached_numbers`) and
     read back exactly: the optimizer is imported only for a polar not fitted before.
     """
-    from importlib.metadata import PackageNotFoundError, version
-
     from .kernels.cache import cached_numbers
 
-    try:
-        scipy_version = version("scipy")
-    except PackageNotFoundError:  # pragma: no cover - scipy is a dependency
-        scipy_version = "?"
+    scipy_version = _scipy_version()
     xs = np.ascontiguousarray(xs, dtype=float)
     fs = np.ascontiguousarray(fs, dtype=float)
     key = b"|".join(
