@@ -6,10 +6,12 @@ Sections flagged as outside the dynamic-stall model's domain (reverse flow, ``|a
 :class:`dynstall.rotor.solver.SolverSettings`) are evaluated from the static +-180 deg tables instead and their
 model states are re-initialized (steady state of the current input) when they come back.
 
-The model is stepped with its own compiled ``step`` function, one call per section inside a compiled loop (the
-indexed-subset loops of the model's generated harness module, :func:`dynstall.kernels.codegen.harness_module`).
-This is the stepping interface of the batch kernels in its simplest form; :mod:`dynstall.kernels` may later
-replace :func:`batch_functions` without changing the callers.
+With ``use_kernels`` (the rotor solver's default, ``section_loops = "batch-stepper"``) the model steps every
+section with the batch :class:`dynstall.kernels.Stepper` (the sections outside its domain on harmless rows, their
+outputs discarded), and the sections that come back into the domain are initialized by the model's ``init``
+through the indexed-subset loops of its generated harness module (:func:`dynstall.kernels.codegen.harness_module`);
+without it those loops also step the model, one compiled call per section (:func:`batch_functions`).  The maps
+are the same to the last bit either way.
 """
 
 from __future__ import annotations
