@@ -142,3 +142,42 @@ def test_thrust_limited_only_where_the_models_thrust_saturates():
         assert other.trim["status"] == "converged"
         assert other.coefficients["ct_sigma"] <= ct + 2e-4, (d, other.coefficients["ct_sigma"], ct)
     assert math.isfinite(ct)
+
+
+def test_maximum_thrust_search_falls_back_to_the_plain_start(monkeypatch):
+    """The maximum-thrust search starts each collective's flapping trim from a carried Jacobian and a predicted
+    cyclic; when such a trim fails (here: made to fail), that collective is trimmed again from the plain start
+    (the cyclic given, the state on arrival, a fresh Jacobian), and the maximum is the one found without a carried
+    Jacobian."""
+    import importlib
+
+    trim_mod = importlib.import_module("dynstall.rotor.trim")  # the module (dynstall.rotor.trim is also a function)
+
+    text = (EXAMPLES / "rotor_uh60a_c9017.toml").read_text()
+    text = text.replace("stations = 40", "stations = 8").replace("azimuth_step_deg = 1.0", "azimuth_step_deg = 5.0")
+    case = load_rotor_case(text=text.replace('name = "beddoes-leishman"', 'name = "static"'), base=EXAMPLES)
+    solver, _ = case.solvers()
+    target = trim_mod.TrimTarget("thrust", ct_sigma=0.2)
+    make = case.initial.with_values
+    u = np.array([11.0, 2.0, -8.0])
+    newton = trim_mod._newton
+    calls = {"guided": 0, "plain": 0}
+
+    def failing_when_guided(solver, make, target, u, res, note, jac=None, **kw):
+        if jac is not None:
+            calls["guided"] += 1
+            return u, res, target.residual(res), jac, "not-converged", 0
+        calls["plain"] += 1
+        return newton(solver, make, target, u, res, note, jac=jac, **kw)
+
+    out = {}
+    for name, jac in (("plain", None), ("guided", np.array([[0.2, -0.1, 0.0], [0.3, 0.16, -1.5], [0.1, 1.0, 0.13]]))):
+        if name == "guided":
+            monkeypatch.setattr(trim_mod, "_newton", failing_when_guided)
+        res = solver.solve(make(u), warm=False)
+        v, res1, r, _ = trim_mod._max_thrust(solver, make, target, u, res, lambda *a: None, jac=jac)
+        assert trim_mod._flap_only(target).satisfied(res1), (name, r)
+        out[name] = (v, res1.coefficients["ct_sigma"])
+    assert calls["guided"] >= 1 and calls["plain"] >= calls["guided"]
+    assert abs(out["guided"][1] - out["plain"][1]) < 2e-4
+    assert abs(out["guided"][0][0] - out["plain"][0][0]) < 0.3

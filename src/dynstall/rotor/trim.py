@@ -213,37 +213,48 @@ def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=No
     """Collective of maximum thrust with the flapping trimmed (three-point parabola around the saturation).
 
     ``jac`` (optional): the Jacobian of the full residual in ``(theta75, theta1c, theta1s)`` at ``u`` (the one
-    that declared the saturation).  Its flapping block starts the flapping trim at the first collective, and each
-    later collective starts from the flapping Jacobian (Broyden-updated) of the previous one.  The cyclic at a new
-    collective is predicted from the trimmed points: interpolated (or extrapolated) through the two or three nearest
-    in collective, or with one point, to first order with the collective column of ``jac``; the march starts from
-    the periodic state of the nearest trimmed point.
-    A prediction only saves iterations: each point is trimmed to the flapping tolerance, and a line search that
-    fails with the carried Jacobian gets a fresh finite-difference one (:func:`_newton`).
+    that declared the saturation).  Each collective's flapping trim starts from what the earlier ones found: the
+    flapping Jacobian (the block of ``jac``, then the Broyden-updated one of the last trimmed collective), the
+    cyclic predicted through the trimmed collectives nearest the new one (quadratic between them, linear beyond
+    them, or with one point to first order with the collective column of ``jac``), and the periodic state of the
+    nearest one.  A prediction only saves iterations: each point is trimmed to the flapping tolerance (a line search
+    that fails gets a fresh finite-difference Jacobian, :func:`_newton`), and a flapping trim that fails from the
+    prediction is run again from the plain start (the cyclic of ``u``, the state on arrival, a fresh Jacobian).
     """
     flap = _flap_only(target)
     pts = {}
     full = None if jac is None or np.shape(jac) != (3, 3) else np.asarray(jac, dtype=float)
     carried = [None if full is None else full[1:, 1:]]
 
+    def trimmed_at(v, start, jac0):
+        res0 = _solve(solver, make(v), start)
+        v, res1, _, jac1, status, _ = _newton(solver, make, flap, v, res0, note, jac=jac0, stage=stage)
+        return v, res1, jac1, status == "converged"
+
     def at(theta):
         key = round(float(theta), 6)
         if key not in pts:
-            v = u.copy()
-            v[0] = theta
-            ranked = sorted(pts.values(), key=lambda p: abs(p[1][0] - theta))
-            near = [p[1] for p in ranked[:3]]
-            if len(near) >= 2:  # cyclic interpolated (extrapolated) from the trimmed points nearest in collective
-                th_k = np.array([c[0] for c in near])
+            arrival = solver.snapshot()
+            plain = u.copy()
+            plain[0] = theta
+            v = plain.copy()
+            ranked = sorted((p for p in pts.values() if p[5]), key=lambda p: abs(p[1][0] - theta))
+            if len(ranked) >= 2:  # through the nearest trimmed collectives
+                th_k = np.array([p[1][0] for p in ranked[:3]])
+                deg = len(th_k) - 1 if th_k.min() <= theta <= th_k.max() else 1
                 for i in (1, 2):
-                    v[i] = np.polyval(np.polyfit(th_k, [c[i] for c in near], len(near) - 1), theta)
-            elif near and full is not None:  # first order from the nearest trimmed point with the Jacobian
-                v[1:] = near[0][1:] - np.linalg.solve(full[1:, 1:], full[1:, 0] * (theta - near[0][0]))
-            res0 = _solve(solver, make(v), ranked[0][4] if ranked else solver.snapshot())
-            v, res1, _, jac1, _, _ = _newton(solver, make, flap, v, res0, note, jac=carried[0], stage=stage)
-            if jac1 is not None:
+                    cyc = [p[1][i] for p in ranked[: deg + 1]]
+                    v[i] = np.polyval(np.polyfit(th_k[: deg + 1], cyc, deg), theta)
+            elif ranked and full is not None:  # first order from the nearest trimmed point with the Jacobian
+                near = ranked[0][1]
+                v[1:] = near[1:] - np.linalg.solve(full[1:, 1:], full[1:, 0] * (theta - near[0]))
+            guided = bool(ranked) or carried[0] is not None
+            v, res1, jac1, ok = trimmed_at(v, ranked[0][4] if ranked else arrival, carried[0])
+            if not ok and guided:  # again from the plain start
+                v, res1, jac1, ok = trimmed_at(plain, arrival, None)
+            if ok and jac1 is not None:
                 carried[0] = jac1
-            pts[key] = (res1.coefficients["ct_sigma"], v, res1, jac1, solver.snapshot())
+            pts[key] = (res1.coefficients["ct_sigma"], v, res1, jac1, solver.snapshot(), ok)
         return pts[key]
 
     th = u[0]
@@ -260,7 +271,7 @@ def _max_thrust(solver, make, target, u, res, note, stage="quasi-static", jac=No
     curv = c_plus - 2 * c0 + c_minus
     th_best = th + (0.5 * step * (c_minus - c_plus) / curv if curv < 0 else 0.0)
     th_best = float(np.clip(th_best, th - step, th + step))
-    ct, v, res1, jac1, _ = at(th_best)
+    ct, v, res1, jac1, _, _ = at(th_best)
     return v, res1, flap.residual(res1), jac1
 
 
