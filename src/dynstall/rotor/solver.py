@@ -1232,7 +1232,7 @@ _MARCHES: dict = {}
 def _model_march(bank: SectionBank):
     """The compiled model march (:func:`_march_model` in a generated module around the bank's batch stepper and the
     model's ``init_many``), or None where it does not apply (no batch stepper, several airfoils or chords, a model
-    with flap inputs, no generated harness module, ``DYNSTALL_NO_JIT``).
+    with flap inputs, no generated harness module, no writable cache folder, ``DYNSTALL_NO_JIT``).
 
     Generated like the kernels of :mod:`dynstall.kernels.codegen` into the private cache folder, so that numba
     caches it on disk; its name carries a hash of its text.
@@ -1277,8 +1277,12 @@ def _model_march(bank: SectionBank):
         ).encode()
         + repr((numba.__version__, sys.version_info[:2])).encode()
     ).hexdigest()[:20]
-    mod = load_module(f"dynstall_rotor_march_{digest}", cache_dir(), src)
-    _MARCHES[key] = mod._march_model
+    try:
+        mod = load_module(f"dynstall_rotor_march_{digest}", cache_dir(), src)
+    except (OSError, ImportError):  # pragma: no cover - no writable cache folder: the step-by-step path
+        _MARCHES[key] = None
+    else:
+        _MARCHES[key] = mod._march_model
     return _MARCHES[key]
 
 
