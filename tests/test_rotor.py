@@ -228,6 +228,11 @@ def test_netcdf_round_trip(tmp_path, static_result):
     np.testing.assert_allclose(ds["cnm2"].values, res.maps["cnm2"])
     np.testing.assert_allclose(ds["psi_deg"].values, res.psi_deg)
     assert ds.attrs["model"] == "static" and ds.attrs["coef_ct_sigma"] == pytest.approx(res.coefficients["ct_sigma"])
+    # written without xarray: xarray reads back the dataset that its own writer gives
+    res.to_xarray().to_netcdf(tmp_path / "by_xarray.nc", engine="h5netcdf")
+    with xr.open_dataset(tmp_path / "by_xarray.nc", engine="h5netcdf") as ref:
+        xr.testing.assert_identical(ds, ref)
+        assert all(ds[k].encoding.get("_FillValue") is not None for k in ds.variables)
     ds.close()
 
 
@@ -260,3 +265,65 @@ def test_low_thrust_models_stay_near_the_static_tables():
     assert np.min(f) > 0.85
     # the controls differ by the attached-flow lags only (fractions of a degree)
     assert abs(lb.controls.theta75_deg - static.controls.theta75_deg) < 0.5
+
+
+def _result_arrays(res):
+    out = {}
+    for group in ("maps", "blade", "hub", "coefficients", "flapping"):
+        for k, v in getattr(res, group).items():
+            out[f"{group}.{k}"] = np.asarray(v, dtype=float)
+    out["history"] = np.array([[h[k] for k in sorted(h)] for h in res.history], dtype=float)
+    return out
+
+
+@pytest.mark.parametrize(
+    "inflow, aerodynamics, kinematics",
+    [("drees", "tables", "exact"), ("peters-he", "tables", "small-angle"), ("drees", "linear", "exact")],
+)
+def test_compiled_revolution_equals_the_step_by_step_path(
+    shipped_family, monkeypatch, inflow, aerodynamics, kinematics
+):
+    """The static tables and the linear mode march a revolution in one compiled loop (RotorSolver.compiled_march);
+    it gives the numbers of the step-by-step path of RotorSolver._advance (torsion included), cold and warm."""
+    rotor = _rotor(shipped_family, n_stations=5, nb=3, torsion=Torsion(4.1, 1.6, 0.03))
+    cond = FlightCondition(advance_ratio=0.35, shaft_tilt_deg=-6.0)  # with reverse flow
+    s = SolverSettings(
+        azimuth_step_deg=5.0, max_revolutions=4, min_revolutions=2, aerodynamics=aerodynamics, kinematics=kinematics
+    )
+    out = {}
+    for compiled in (True, False):
+        monkeypatch.setattr(RotorSolver, "compiled_march", compiled)
+        solver = RotorSolver(rotor, cond, Inflow(inflow), model=None, settings=s)
+        a = _result_arrays(solver.solve(Controls(9, 1, -8), warm=False))
+        b = _result_arrays(solver.solve(Controls(9.5, 1.2, -7.5)))
+        out[compiled] = (a, b)
+    assert out[True][0]["maps.reverse"].any()
+    for got, want in zip(out[True], out[False], strict=True):
+        assert got.keys() == want.keys()
+        for k in want:
+            np.testing.assert_allclose(got[k], want[k], rtol=1e-12, atol=1e-12, err_msg=k)
+
+
+@pytest.mark.parametrize("inflow", ["drees", "rigid-wake"])
+def test_compiled_model_revolution_equals_the_step_by_step_path(shipped_family, monkeypatch, inflow):
+    """With a dynamic stall model and the batch stepper, a revolution is one call of a generated compiled loop
+    (RotorSolver.compiled_march); the maps, loads and histories are those of the step-by-step path, cold and warm,
+    with reverse flow, restarts of the model sections and torsion."""
+    from dynstall.rotor.solver import _model_march
+
+    rotor = _rotor(shipped_family, n_stations=5, nb=3, torsion=Torsion(4.1, 1.6, 0.03))
+    cond = FlightCondition(advance_ratio=0.35, shaft_tilt_deg=-6.0)
+    s = SolverSettings(azimuth_step_deg=2.0, max_revolutions=3, min_revolutions=2)
+    out = {}
+    for compiled in (True, False):
+        monkeypatch.setattr(RotorSolver, "compiled_march", compiled)
+        solver = RotorSolver(rotor, cond, Inflow(inflow), model="beddoes-leishman", settings=s)
+        assert _model_march(solver.bank) is not None
+        a = _result_arrays(solver.solve(Controls(9, 1, -8), warm=False))
+        b = _result_arrays(solver.solve(Controls(9.5, 1.2, -7.5)))
+        out[compiled] = (a, b)
+    assert out[True][0]["maps.reverse"].any() and not out[True][0]["maps.ds_active"].all()
+    for got, want in zip(out[True], out[False], strict=True):
+        assert got.keys() == want.keys()
+        for k in want:
+            np.testing.assert_allclose(got[k], want[k], rtol=1e-12, atol=1e-12, err_msg=k)

@@ -38,18 +38,24 @@ enters the thrust test.  The solution is reported as not converged (never hidden
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import ParameterError
+from ..kernels.inputs import STEP_OK
+from ..models.base import U_DT, U_MACH, U_SPEED, Y_CD, Y_CL, Y_CM, Y_F
 from ..numerics import jit
 from .geometry import DEG, Controls, FlightCondition, Rotor
 from .inflow import Inflow, InflowState
 from .results import RotorResult, first_harmonics
-from .sections import SectionBank
+from .sections import SectionBank, _first_nonfinite, _harmless_rows, _partition, static_lookup
 
 SPEED_FLOOR = 0.01
+
+#: Bound in the generated module of :func:`_model_march` (its template :func:`_march_model` never runs here).
+_model_step = _model_init = None
 
 
 @dataclass(frozen=True)
@@ -86,8 +92,10 @@ class SolverSettings:
         Run even when the azimuth step exceeds the model's step limit at the fastest section.
     engine : {"numba", "python"}
     section_loops : {"generated", "batch-stepper"}
-        How the model steps the sections: the per-model loops of :func:`dynstall.rotor.sections.batch_functions`
-        (default) or :class:`dynstall.kernels.Stepper` (see :class:`~dynstall.rotor.sections.SectionBank`).
+        How the model steps the sections: :class:`dynstall.kernels.Stepper` (default; the generated loops for a
+        model the batch kernels cannot pack) or the per-model loops of
+        :func:`dynstall.rotor.sections.batch_functions` (see :class:`~dynstall.rotor.sections.SectionBank`).  The
+        maps are the same to the last bit (tested).
     """
 
     azimuth_step_deg: float = 1.0
@@ -104,7 +112,7 @@ class SolverSettings:
     pitch_rate: str = "geometric"
     allow_large_step: bool = False
     engine: str = "numba"
-    section_loops: str = "generated"
+    section_loops: str = "batch-stepper"
 
     def __post_init__(self):
         n = 360.0 / self.azimuth_step_deg if self.azimuth_step_deg > 0 else 0.0
@@ -296,6 +304,8 @@ class RotorSolver:
         self._work["use"] = np.zeros(n, dtype=bool)
         self._work["u"] = np.zeros((n, 7))
         self._work["blade_sums"] = np.zeros((3, self.nb))
+        self._arguments = None  # (controls, the kernels' fixed arguments): see _step_arguments
+        self._no_outputs = np.zeros((1, 1, 1))
         self.wake = None
         if self.inflow.is_wake:
             from .wake import PrescribedWake
@@ -457,27 +467,17 @@ class RotorSolver:
         st.inflow = InflowState(self.lambda_free + lam_i0, lam_c, lam_s)
         return change
 
-    def _aero(self, st: _March, ctl: Controls, psi: float, record: dict | None, row: int, full: bool = True):
-        """Loads at azimuth ``psi``: returns flap and torsion forcing per blade and the hub load sums.
-
-        ``record`` receives row ``row`` of the section and blade fields; with ``full`` false only those that the
-        convergence test of :meth:`solve` reads (flapping, hub loads, C_N), for a revolution that cannot be the
-        last one.
-        """
+    def _step_arguments(self, ctl: Controls) -> tuple:
+        """The arguments of the compiled kernels that stay fixed over a solve (``ctl``'s pitch terms among them),
+        built once per controls object."""
+        cached = self._arguments
+        if cached is not None and cached[0] is ctl:
+            return cached[1]
         r, cond, s, w = self.rotor, self.condition, self.settings, self._work
+        b = r.blade
         exact = s.kinematics == "exact"
-        _kinematics_kernel(
-            psi + self.blade_offset,
-            st.beta,
-            st.dbeta,
-            st.theta_el,
-            st.dtheta_el,
-            self.x,
-            self.e,
-            self.ns,
-            cond.advance_ratio,
-            *self._inflow_coefficients(st),
-            self._wake_inflow(st, psi),
+        kin_a = (self.x, self.e, self.ns, cond.advance_ratio)
+        kin_b = (
             ctl.theta75_deg * DEG,
             ctl.theta1c_deg * DEG,
             ctl.theta1s_deg * DEG,
@@ -492,46 +492,11 @@ class RotorSolver:
             s.ds_alpha_limit_deg * DEG,
             s.ds_min_speed_ratio * r.tip_speed,
             self.dt,
-            st.alpha_hist,
-            st.q_hist,
-            st.n_hist,
-            w["u"],
-            w["phi"],
-            w["theta"],
-            w["lam"],
-            w["u_t"],
-            w["u_p"],
-            w["use"],
         )
-        u = w["u"]
-        if self.bank is None:
-            cl = cd = cm = w["zeros"]
-            fsep = w["nan"]
-            y = None
-            use = w["false"]
-        else:
-            cl, cd, cm, _cn, _cc, fsep, y = self.bank.evaluate(u, w["use"])
-            use = w["use"]
-        b = r.blade
-        tor = b.torsion
-        blade_sums = w["blade_sums"]
-        hub = np.zeros(8)
-        _loads_kernel(
-            self.bank is None,
-            s.linear_lift_slope,
-            s.linear_cd0,
-            cl,
-            cd,
-            cm,
-            self.tip_factor,
-            u,
-            w["phi"],
-            w["theta"],
-            w["lam"],
-            w["u_t"],
-            w["u_p"],
-            psi + self.blade_offset,
-            st.beta,
+        kin_out = (w["u"], w["phi"], w["theta"], w["lam"], w["u_t"], w["u_p"], w["use"])
+        loads_a = (self.bank is None, s.linear_lift_slope, s.linear_cd0)
+        loads_b = (self.tip_factor, w["u"], w["phi"], w["theta"], w["lam"], w["u_t"], w["u_p"])
+        loads_c = (
             exact,
             self.x,
             self.dx,
@@ -548,86 +513,236 @@ class RotorSolver:
             w["cn"],
             w["cc"],
             w["cl_eff"],
-            blade_sums,
-            hub,
+            w["blade_sums"],
         )
-        m_beta, m_theta, t_blade = blade_sums[0], blade_sums[1], blade_sums[2]
-        f_beta = m_beta / (b.flap_inertia_kg_m2 * r.omega_rad_s**2) + self.k_over_i * self.precone
-        if exact:
-            bb = st.beta
-            f_beta = f_beta + self.nu2 * bb - ((self.es_over_i + np.cos(bb)) * np.sin(bb) + self.k_over_i * bb)
-        f_theta = m_theta / (tor.inertia_kg_m2 * r.omega_rad_s**2) if tor is not None else np.zeros(self.nb)
-        if record is not None and not full:
-            record["cn"][row] = w["cn"]
-            record["hub"][row] = hub
-            record["beta"][row] = st.beta
-        elif record is not None:
-            record["alpha"][row] = u[:, 0]
-            record["mach"][row] = u[:, 5]
-            record["speed"][row] = u[:, 4]
-            record["cl"][row] = w["cl_eff"]
-            record["cd"][row] = cd
-            record["cm"][row] = cm
-            record["cn"][row] = w["cn"]
-            record["cc"][row] = w["cc"]
-            record["f"][row] = fsep
-            record["theta"][row] = w["theta"]
-            record["inflow"][row] = w["lam"]
-            record["u_t"][row] = w["u_t"]
-            record["u_p"][row] = w["u_p"]
-            record["f_n"][row] = w["f_n"]
-            record["f_x"][row] = w["f_x"]
-            record["m_pitch"][row] = w["m_p"]
-            record["ds_active"][row] = use
-            record["reverse"][row] = w["u_t"] < 0.0
-            if y is not None and "model_outputs" in record:
-                record["model_outputs"][row] = y
-            record["hub"][row] = hub
-            record["beta"][row] = st.beta
-            record["theta_el"][row] = st.theta_el
-            record["m_beta"][row] = m_beta
-            record["m_theta"][row] = m_theta
-            record["blade_thrust"][row] = t_blade
+        tor = b.torsion
+        forcing = (
+            b.flap_inertia_kg_m2 * r.omega_rad_s**2,
+            self.k_over_i,
+            self.precone,
+            exact,
+            self.nu2,
+            self.es_over_i,
+            tor is not None,
+            tor.inertia_kg_m2 * r.omega_rad_s**2 if tor is not None else 1.0,
+        )
+        args = (kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing)
+        self._arguments = (ctl, args)
+        return args
+
+    def _aero(self, st: _March, ctl: Controls, psi: float, record: dict | None, row: int, full: bool = True):
+        """Loads at azimuth ``psi``: returns flap and torsion forcing per blade and the hub load sums.
+
+        ``record`` receives row ``row`` of the section and blade fields; with ``full`` false only those that the
+        convergence test of :meth:`solve` reads (flapping, hub loads, C_N), for a revolution that cannot be the
+        last one.
+        """
+        w = self._work
+        kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing = self._step_arguments(ctl)
+        psib = psi + self.blade_offset
+        _kinematics_kernel(
+            psib,
+            st.beta,
+            st.dbeta,
+            st.theta_el,
+            st.dtheta_el,
+            *kin_a,
+            *self._inflow_coefficients(st),
+            self._wake_inflow(st, psi),
+            *kin_b,
+            st.alpha_hist,
+            st.q_hist,
+            st.n_hist,
+            *kin_out,
+        )
+        u = w["u"]
+        if self.bank is None:
+            cl = cd = cm = w["zeros"]
+            y = None
+        else:
+            cl, cd, cm, _cn, _cc, _f, y = self.bank.evaluate(u, w["use"])
+        blade_sums = w["blade_sums"]
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, st.beta, *loads_c, hub)
+        f_beta, f_theta = np.empty(self.nb), np.empty(self.nb)
+        _forcing_kernel(blade_sums, st.beta, *forcing, f_beta, f_theta)
+        if record is not None:
+            has_y = y is not None and "model_outputs" in record
+            _record_kernel(
+                row,
+                full,
+                u,
+                w["nan"] if y is None else y[:, Y_F],
+                self._no_outputs[0] if y is None else y,
+                cd,
+                cm,
+                w["cl_eff"],
+                w["cn"],
+                w["cc"],
+                w["theta"],
+                w["lam"],
+                w["u_t"],
+                w["u_p"],
+                w["f_n"],
+                w["f_x"],
+                w["m_p"],
+                w["use"] if y is not None else w["false"],
+                hub,
+                st.beta,
+                st.theta_el,
+                blade_sums,
+                has_y,
+                record["model_outputs"] if has_y else self._no_outputs,
+                *(record[k] for k in _RECORD_ORDER),
+            )
         return f_beta, f_theta, hub
 
-    @staticmethod
-    def _newmark(y, dy, acc, f_next, k, c, h):
-        """Average-acceleration Newmark step of ``y'' + c y' + k y = f``: returns ``(y, y', y'')`` at the next step.
-
-        Per-blade arrays with scalar coefficients go through the compiled :func:`_newmark_kernel` (the same
-        operations in the same order, element by element: the same numbers, without a dozen small array
-        operations per azimuth step).
-        """
-        if isinstance(k, float) and isinstance(c, float) and isinstance(y, np.ndarray) and y.ndim == 1:
-            return _newmark_kernel(y, dy, acc, f_next, k, c, float(h))
-        a_next = (f_next - k * (y + h * dy + 0.25 * h * h * acc) - c * (dy + 0.5 * h * acc)) / (
-            1.0 + 0.5 * c * h + 0.25 * k * h * h
-        )
-        dy_next = dy + 0.5 * h * (acc + a_next)
-        y_next = y + h * dy + 0.25 * h * h * (acc + a_next)
-        return y_next, dy_next, a_next
-
     def _advance(self, st: _March, ctl: Controls, record, row, full: bool = True):
-        h = self.h
         tor = self.rotor.blade.torsion
         # 1. structure, with the forcing extrapolated from the two previous steps
-        f_ext = 2.0 * st.f_beta - st.f_beta_prev
-        st.beta, st.dbeta, _ = self._newmark(st.beta, st.dbeta, st.acc_beta, f_ext, self.nu2, 0.0, h)
-        if tor is not None:
+        if tor is None:
+            nu2_t, c_t = 0.0, 0.0
+        else:
             nu, zeta = tor.frequency_per_rev, tor.damping_ratio
-            g_ext = 2.0 * st.f_theta - st.f_theta_prev
-            st.theta_el, st.dtheta_el, _ = self._newmark(
-                st.theta_el, st.dtheta_el, st.acc_theta, g_ext, nu * nu, 2.0 * zeta * nu, h
+            nu2_t, c_t = nu * nu, 2.0 * zeta * nu
+        st.beta, st.dbeta = _extrapolated_newmark(
+            st.beta, st.dbeta, st.acc_beta, st.f_beta, st.f_beta_prev, self.nu2, 0.0, self.h
+        )
+        if tor is not None:
+            st.theta_el, st.dtheta_el = _extrapolated_newmark(
+                st.theta_el, st.dtheta_el, st.acc_theta, st.f_theta, st.f_theta_prev, nu2_t, c_t, self.h
             )
-        st.psi += h
+        st.psi += self.h
         # 2-4. kinematics, section aerodynamics, loads at the new azimuth
         f_beta, f_theta, hub = self._aero(st, ctl, st.psi, record, row, full)
         st.f_beta_prev, st.f_beta = st.f_beta, f_beta
         st.acc_beta = f_beta - self.nu2 * st.beta
         if tor is not None:
             st.f_theta_prev, st.f_theta = st.f_theta, f_theta
-            st.acc_theta = f_theta - nu * nu * st.theta_el - 2.0 * zeta * nu * st.dtheta_el
+            st.acc_theta = f_theta - nu2_t * st.theta_el - c_t * st.dtheta_el
         return hub
+
+    #: March the static tables (one airfoil) and the linear mode a revolution at a time in one compiled loop
+    #: (:func:`_march_static`; False: step by step through :meth:`_advance`, the same numbers).
+    compiled_march = True
+
+    def _revolution(self, st: _March, ctl: Controls, record: dict, full: bool) -> None:
+        """One revolution of :meth:`_advance` steps (rows 0 .. steps - 1 of ``record``)."""
+        nps = self.settings.steps_per_rev
+        bank = self.bank
+        static = bank is None or (not bank.has_model and len(bank.tables) == 1)
+        march = None
+        if self.compiled_march and not static and bank.has_model:
+            march = _model_march(bank)
+        if not self.compiled_march or not (static or march is not None):
+            for j in range(nps):
+                self._advance(st, ctl, record, j, full)
+            return
+        first = 0
+        if march is not None and not bank._kernel_started:
+            self._advance(st, ctl, record, 0, full)  # the batch stepper starts from Python (Stepper.start)
+            first = 1
+        w = self._work
+        kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing = self._step_arguments(ctl)
+        if self.wake is not None or self.peters_he is not None:
+            lam_extra = np.empty((nps - first, self.n))
+            psi = st.psi
+            for j in range(nps - first):
+                psi += self.h
+                lam_extra[j] = self._wake_inflow(st, psi)
+        else:
+            lam_extra = w["zeros"][None, :]
+        tor = self.rotor.blade.torsion
+        nu2_t = c_t = 0.0
+        if tor is not None:
+            nu, zeta = tor.frequency_per_rev, tor.damping_ratio
+            nu2_t, c_t = nu * nu, 2.0 * zeta * nu
+        common = (
+            nps - first,
+            st.psi,
+            self.h,
+            self.blade_offset,
+            st.beta,
+            st.dbeta,
+            st.acc_beta,
+            st.f_beta,
+            st.f_beta_prev,
+            st.theta_el,
+            st.dtheta_el,
+            st.acc_theta,
+            st.f_theta,
+            st.f_theta_prev,
+            self.nu2,
+            tor is not None,
+            nu2_t,
+            c_t,
+            lam_extra,
+            self.wake is not None or self.peters_he is not None,
+            *self._inflow_coefficients(st),
+            kin_a,
+            kin_b,
+            st.alpha_hist,
+            st.q_hist,
+            st.n_hist,
+            kin_out,
+        )
+        fields = tuple(record[k][first:] for k in _RECORD_ORDER)
+        if bank is None or not bank.has_model:
+            if bank is None:
+                tables, tables_y = None, self._no_outputs[0]
+            else:
+                tab = bank.tables[0]
+                if bank._all is None:
+                    bank._all = np.arange(bank.n, dtype=np.int64)
+                tables, tables_y = (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm, bank._all), bank.Y
+            out = _march_static(
+                *common,
+                tables,
+                tables_y,
+                loads_a,
+                w["zeros"],
+                loads_b,
+                loads_c,
+                forcing,
+                full,
+                w["nan"],
+                self._no_outputs,
+                w["false"],
+                fields,
+            )
+        else:
+            tab = bank.tables[0]
+            if bank._index is None:
+                bank._index = np.empty((3, bank.n), dtype=np.int64)
+            if bank._rows is None:
+                bank._rows = np.empty_like(w["u"])
+            status = np.zeros(3, dtype=np.int64)
+            out = march(
+                *common,
+                (tab.alpha, tab.mach, tab.cl, tab.cd, tab.cm),
+                loads_a,
+                loads_b,
+                loads_c,
+                forcing,
+                full,
+                fields,
+                record["model_outputs"][first:],
+                bank.groups[0][0],
+                bank.X,
+                bank.Y,
+                bank.active,
+                bank._index,
+                bank._rows,
+                bank.stepper.numba_step().data,
+                status,
+            )
+            if status[0] == 1:
+                bank.stepper.check(int(status[1]), dt=self.dt)
+            elif status[0] == 2:
+                bank.raise_non_finite(int(status[1]), w["u"])
+        st.psi, st.beta, st.dbeta, st.acc_beta, st.f_beta, st.f_beta_prev = out[:6]
+        if tor is not None:
+            st.theta_el, st.dtheta_el, st.acc_theta, st.f_theta, st.f_theta_prev = out[6:]
 
     def _start(self, st: _March, ctl: Controls):
         """Loads at the initial azimuth (models initialized at their steady state) to seed the forcing history."""
@@ -680,8 +795,7 @@ class RotorSolver:
         for rev in range(1, s.max_revolutions + 1):
             # an earlier revolution is never the one returned (but a wake needs every revolution's circulation)
             full = rev >= s.min_revolutions or self.wake is not None or self.peters_he is not None
-            for j in range(nps):
-                self._advance(st, controls, rec, j, full)
+            self._revolution(st, controls, rec, full)
             st.revolutions += 1
             psi = st.psi - self.h * (nps - 1 - np.arange(nps))
             harm = first_harmonics(rec["beta"], psi[:, None] + self.blade_offset[None, :])
@@ -730,17 +844,446 @@ class RotorSolver:
 
 
 @jit
-def _newmark_kernel(y, dy, acc, f_next, k, c, h):
-    """:meth:`RotorSolver._newmark` element by element (arrays of one value per blade, scalar ``k``, ``c``, ``h``)."""
+def _extrapolated_newmark(y, dy, acc, f, f_prev, k, c, h):
+    """One average-acceleration Newmark step of ``y'' + c y' + k y = f`` per blade (module docstring, step 1),
+    the forcing at the next step extrapolated linearly as ``2 f - f_prev``; returns the new ``(y, y')`` (the new
+    ``y''`` follows from the new forcing, :meth:`RotorSolver._advance`)."""
     n = y.shape[0]
-    y_next, dy_next, a_next = np.empty(n), np.empty(n), np.empty(n)
+    y_next, dy_next = np.empty(n), np.empty(n)
     den = 1.0 + 0.5 * c * h + 0.25 * k * h * h
     for i in range(n):
-        a = (f_next[i] - k * (y[i] + h * dy[i] + 0.25 * h * h * acc[i]) - c * (dy[i] + 0.5 * h * acc[i])) / den
-        a_next[i] = a
+        f_next = 2.0 * f[i] - f_prev[i]
+        a = (f_next - k * (y[i] + h * dy[i] + 0.25 * h * h * acc[i]) - c * (dy[i] + 0.5 * h * acc[i])) / den
         dy_next[i] = dy[i] + 0.5 * h * (acc[i] + a)
         y_next[i] = y[i] + h * dy[i] + 0.25 * h * h * (acc[i] + a)
-    return y_next, dy_next, a_next
+    return y_next, dy_next
+
+
+@jit
+def _forcing_kernel(
+    blade_sums, beta, flap_scale, k_over_i, precone, exact, nu2, es_over_i, torsion, torsion_scale, f_beta, f_theta
+):
+    """Flap and torsion forcing per blade from the span integrals of :func:`_loads_kernel`: the flap equation of
+    the module docstring divided by ``I_beta Omega^2`` (with ``exact`` kinematics its nonlinear restoring terms
+    on the right-hand side, against the linear ``nu_beta^2 beta`` of the Newmark rule), the quarter-chord moment
+    divided by ``I_theta Omega^2``."""
+    for k in range(beta.shape[0]):
+        fb = blade_sums[0, k] / flap_scale + k_over_i * precone
+        if exact:
+            bb = beta[k]
+            fb = fb + nu2 * bb - ((es_over_i + math.cos(bb)) * math.sin(bb) + k_over_i * bb)
+        f_beta[k] = fb
+        f_theta[k] = blade_sums[1, k] / torsion_scale if torsion else 0.0
+
+
+#: Order of the record fields after the model outputs in the arguments of :func:`_record_kernel`.
+_RECORD_ORDER = (*SECTION_FIELDS, "hub", "beta", "theta_el", "m_beta", "m_theta", "blade_thrust")
+
+
+@jit
+def _record_kernel(
+    row,
+    full,
+    u,
+    fsep,
+    y,
+    cd,
+    cm,
+    cl_eff,
+    cn,
+    cc,
+    theta,
+    lam,
+    ut,
+    up,
+    fn,
+    fx,
+    mp,
+    use,
+    hub,
+    beta,
+    theta_el,
+    blade_sums,
+    has_y,
+    model_outputs,
+    r_alpha,
+    r_mach,
+    r_speed,
+    r_cl,
+    r_cd,
+    r_cm,
+    r_cn,
+    r_cc,
+    r_f,
+    r_theta,
+    r_inflow,
+    r_ut,
+    r_up,
+    r_fn,
+    r_fx,
+    r_mp,
+    r_ds,
+    r_reverse,
+    r_hub,
+    r_beta,
+    r_theta_el,
+    r_m_beta,
+    r_m_theta,
+    r_thrust,
+):
+    """Row ``row`` of the record: :data:`SECTION_FIELDS`, the model outputs (with ``has_y``), the hub and blade
+    fields; with ``full`` false only C_N, the hub loads and the flapping (what the convergence test reads)."""
+    n = u.shape[0]
+    for i in range(n):
+        r_cn[row, i] = cn[i]
+    for j in range(hub.shape[0]):
+        r_hub[row, j] = hub[j]
+    for k in range(beta.shape[0]):
+        r_beta[row, k] = beta[k]
+    if not full:
+        return
+    for i in range(n):
+        r_alpha[row, i] = u[i, 0]
+        r_mach[row, i] = u[i, 5]
+        r_speed[row, i] = u[i, 4]
+        r_cl[row, i] = cl_eff[i]
+        r_cd[row, i] = cd[i]
+        r_cm[row, i] = cm[i]
+        r_cc[row, i] = cc[i]
+        r_f[row, i] = fsep[i]
+        r_theta[row, i] = theta[i]
+        r_inflow[row, i] = lam[i]
+        r_ut[row, i] = ut[i]
+        r_up[row, i] = up[i]
+        r_fn[row, i] = fn[i]
+        r_fx[row, i] = fx[i]
+        r_mp[row, i] = mp[i]
+        r_ds[row, i] = use[i]
+        r_reverse[row, i] = ut[i] < 0.0
+    if has_y:
+        for i in range(n):
+            for j in range(y.shape[1]):
+                model_outputs[row, i, j] = y[i, j]
+    for k in range(beta.shape[0]):
+        r_theta_el[row, k] = theta_el[k]
+        r_m_beta[row, k] = blade_sums[0, k]
+        r_m_theta[row, k] = blade_sums[1, k]
+        r_thrust[row, k] = blade_sums[2, k]
+
+
+@jit
+def _march_static(
+    n_steps,
+    psi,
+    h,
+    blade_offset,
+    beta,
+    dbeta,
+    acc_beta,
+    f_beta,
+    f_beta_prev,
+    theta_el,
+    dtheta_el,
+    acc_theta,
+    f_theta,
+    f_theta_prev,
+    nu2,
+    torsion,
+    nu2_t,
+    c_t,
+    lam_extra,
+    per_step,
+    lam0,
+    lamc,
+    lams,
+    kin_a,
+    kin_b,
+    alpha_hist,
+    q_hist,
+    n_hist,
+    kin_out,
+    tables,
+    tables_y,
+    loads_a,
+    zeros,
+    loads_b,
+    loads_c,
+    forcing,
+    full,
+    nan,
+    no_outputs,
+    false,
+    record,
+):
+    """``n_steps`` azimuth steps of :meth:`RotorSolver._advance` in one compiled loop, for the static tables (one
+    airfoil) or the linear mode (``tables`` None): the same kernels in the same order, so the same numbers.
+
+    ``lam_extra`` holds the wake or Peters-He inflow of every step (``per_step``) or one row of zeros.  Returns
+    the state that :meth:`RotorSolver._advance` leaves in the :class:`_March` (``psi`` and the per-blade arrays).
+    """
+    u, use = kin_out[0], kin_out[6]
+    for j in range(n_steps):
+        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
+        if torsion:
+            theta_el, dtheta_el = _extrapolated_newmark(
+                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
+            )
+        psi += h
+        psib = psi + blade_offset
+        lam_row = lam_extra[j] if per_step else lam_extra[0]
+        _kinematics_kernel(
+            psib,
+            beta,
+            dbeta,
+            theta_el,
+            dtheta_el,
+            *kin_a,
+            lam0,
+            lamc,
+            lams,
+            lam_row,
+            *kin_b,
+            alpha_hist,
+            q_hist,
+            n_hist,
+            *kin_out,
+        )
+        if tables is None:
+            cl = cd = cm = zeros
+            y = no_outputs[0]
+            fsep = nan
+            flags = false
+        else:
+            y = tables_y
+            static_lookup(u[:, 0], u[:, U_MACH], *tables, y)
+            cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
+            fsep = y[:, Y_F]
+            flags = use
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
+        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
+        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        _record_kernel(
+            j,
+            full,
+            u,
+            fsep,
+            y,
+            cd,
+            cm,
+            loads_c[15],
+            loads_c[13],
+            loads_c[14],
+            loads_b[3],
+            loads_b[4],
+            loads_b[5],
+            loads_b[6],
+            loads_c[10],
+            loads_c[11],
+            loads_c[12],
+            flags,
+            hub,
+            beta,
+            theta_el,
+            loads_c[16],
+            False,
+            no_outputs,
+            *record,
+        )
+        f_beta_prev, f_beta = f_beta, fb_new
+        acc_beta = fb_new - nu2 * beta
+        if torsion:
+            f_theta_prev, f_theta = f_theta, ft_new
+            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+    return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
+
+
+def _march_model(
+    n_steps,
+    psi,
+    h,
+    blade_offset,
+    beta,
+    dbeta,
+    acc_beta,
+    f_beta,
+    f_beta_prev,
+    theta_el,
+    dtheta_el,
+    acc_theta,
+    f_theta,
+    f_theta_prev,
+    nu2,
+    torsion,
+    nu2_t,
+    c_t,
+    lam_extra,
+    per_step,
+    lam0,
+    lamc,
+    lams,
+    kin_a,
+    kin_b,
+    alpha_hist,
+    q_hist,
+    n_hist,
+    kin_out,
+    tables,
+    loads_a,
+    loads_b,
+    loads_c,
+    forcing,
+    full,
+    record,
+    model_outputs,
+    kp,
+    x_states,
+    y,
+    active,
+    index,
+    rows,
+    step_data,
+    status,
+):
+    """``n_steps`` azimuth steps of :meth:`RotorSolver._advance` with a dynamic stall model in one compiled loop:
+    the section bank's batch-stepper path (:meth:`~dynstall.rotor.sections.SectionBank.evaluate`) with the same
+    kernels in the same order, so the same numbers.
+
+    The template of the generated module of :func:`_model_march` (``_model_step`` the compiled step of the batch
+    stepper, :meth:`dynstall.kernels.Stepper.numba_step`, which needs a started stepper; ``_model_init`` the model's
+    ``init_many``).  ``status`` receives ``(0, 0, 0)``, or where the loop stopped:
+    ``(1, code, step)`` for a step the batch stepper refused, ``(2, section, step)`` for a non-finite load.
+    """
+    u, use = kin_out[0], kin_out[6]
+    status[0] = 0
+    for j in range(n_steps):
+        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
+        if torsion:
+            theta_el, dtheta_el = _extrapolated_newmark(
+                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
+            )
+        psi += h
+        psib = psi + blade_offset
+        lam_row = lam_extra[j] if per_step else lam_extra[0]
+        _kinematics_kernel(
+            psib,
+            beta,
+            dbeta,
+            theta_el,
+            dtheta_el,
+            *kin_a,
+            lam0,
+            lamc,
+            lams,
+            lam_row,
+            *kin_b,
+            alpha_hist,
+            q_hist,
+            n_hist,
+            *kin_out,
+        )
+        n_start, _n_cont, n_static = _partition(use, active, False, index)
+        _harmless_rows(u, use, rows)
+        code = _model_step(
+            step_data, rows[0, U_DT], rows[:, 0], rows[:, U_SPEED], rows[:, U_MACH], rows[:, 1], rows[:, 2], rows[:, 3],
+            True,
+        )  # fmt: skip
+        if code != STEP_OK:
+            status[0], status[1], status[2] = 1, code, j
+            break
+        if n_start > 0:
+            _model_init(kp, x_states, u, y, index[0, :n_start])
+        if n_static > 0:
+            static_lookup(u[:, 0], u[:, U_MACH], *tables, index[2, :n_static], y)
+        bad = _first_nonfinite(y, Y_F)
+        if bad >= 0:
+            status[0], status[1], status[2] = 2, bad, j
+            break
+        cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
+        hub = np.zeros(8)
+        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
+        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
+        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        _record_kernel(
+            j, full, u, y[:, Y_F], y, cd, cm, loads_c[15], loads_c[13], loads_c[14], loads_b[3], loads_b[4],
+            loads_b[5], loads_b[6], loads_c[10], loads_c[11], loads_c[12], use, hub, beta, theta_el, loads_c[16], True,
+            model_outputs, *record,
+        )  # fmt: skip
+        f_beta_prev, f_beta = f_beta, fb_new
+        acc_beta = fb_new - nu2 * beta
+        if torsion:
+            f_theta_prev, f_theta = f_theta, ft_new
+            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+    return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
+
+
+#: The names the generated module of :func:`_model_march` takes from this module and :mod:`.sections`.
+_MARCH_NAMES = (
+    "_extrapolated_newmark",
+    "_kinematics_kernel",
+    "_loads_kernel",
+    "_forcing_kernel",
+    "_record_kernel",
+)
+_MARCH_SECTION_NAMES = ("_partition", "_harmless_rows", "_first_nonfinite", "static_lookup")
+_MARCHES: dict = {}
+
+
+def _model_march(bank: SectionBank):
+    """The compiled model march (:func:`_march_model` in a generated module around the bank's batch stepper and the
+    model's ``init_many``), or None where it does not apply (no batch stepper, several airfoils or chords, a model
+    with flap inputs, no generated harness module, no writable cache folder, ``DYNSTALL_NO_JIT``).
+
+    Generated like the kernels of :mod:`dynstall.kernels.codegen` into the private cache folder, so that numba
+    caches it on disk; its name carries a hash of its text.
+    """
+    import hashlib
+    import inspect
+
+    from ..numerics import NO_JIT
+
+    st = bank.stepper
+    if NO_JIT or st is None or st.flap_input or len(bank.groups) != 1 or len(bank.tables) != 1:
+        return None
+    init = bank.init_many
+    step_mod = getattr(getattr(st.numba_step().function, "py_func", None), "__module__", None)
+    init_mod = getattr(getattr(init, "py_func", None), "__module__", None)
+    if step_mod is None or init_mod is None or not init_mod.startswith("dynstall_harness_"):
+        return None
+    key = (step_mod, init_mod)
+    if key in _MARCHES:
+        return _MARCHES[key]
+    import numba
+
+    from ..kernels.cache import load_module
+    from ..kernels.codegen import cache_dir
+
+    body = inspect.getsource(_march_model)
+    head = (
+        '"""The rotor march of dynstall.rotor.solver around one batch kernel (generated; do not edit)."""\n\n'
+        "import numpy as np\n\n"
+        "from dynstall.kernels.inputs import STEP_OK\n"
+        "from dynstall.models.base import U_DT, U_MACH, U_SPEED, Y_CD, Y_CL, Y_CM, Y_F\n"
+        "from dynstall.numerics import jit\n"
+        f"from dynstall.rotor.sections import {', '.join(_MARCH_SECTION_NAMES)}\n"
+        f"from dynstall.rotor.solver import {', '.join(_MARCH_NAMES)}\n"
+        f"from {step_mod} import {st.numba_step().function.py_func.__name__} as _model_step\n"
+        f"from {init_mod} import init_many as _model_init\n\n\n"
+    )
+    src = head + "@jit\n" + body
+    digest = hashlib.sha1(
+        (
+            src + inspect.getsource(sys.modules[__name__]) + inspect.getsource(sys.modules[SectionBank.__module__])
+        ).encode()
+        + repr((numba.__version__, sys.version_info[:2])).encode()
+    ).hexdigest()[:20]
+    try:
+        mod = load_module(f"dynstall_rotor_march_{digest}", cache_dir(), src)
+    except (OSError, ImportError):  # pragma: no cover - no writable cache folder: the step-by-step path
+        _MARCHES[key] = None
+    else:
+        _MARCHES[key] = mod._march_model
+    return _MARCHES[key]
 
 
 @jit
@@ -796,16 +1339,20 @@ def _kinematics_kernel(
     Updates the per-section histories of alpha and q used for the backward-difference rates.
     """
     n = x.shape[0]
+    k_trig = -1  # the blade whose azimuth and flap functions are below (sections run blade by blade)
+    ps = cps = sps = cb = sb = 0.0
     for i in range(n):
         k = i // ns
-        ps = psib[k]
-        cps = math.cos(ps)
-        sps = math.sin(ps)
+        if k != k_trig:
+            k_trig = k
+            ps = psib[k]
+            cps = math.cos(ps)
+            sps = math.sin(ps)
+            cb = math.cos(beta[k])
+            sb = math.sin(beta[k])
         lam = lam0 + x[i] * (lamc * cps + lams * sps) + lam_extra[i]
         xe = x[i] - e
         if exact:
-            cb = math.cos(beta[k])
-            sb = math.sin(beta[k])
             ut = e + xe * cb + mu * sps  # exact rigid-blade components (J80 ch. 5)
             up = lam * cb + mu * cps * sb + xe * dbeta[k]
         else:
@@ -902,8 +1449,20 @@ def _loads_kernel(
     n = x.shape[0]
     blade_sums[:, :] = 0.0
     hub[:] = 0.0
+    k_trig = -1  # the blade whose azimuth and flap functions are below (sections run blade by blade)
+    cb = sb = cps = sps = 0.0
     for i in range(n):
         k = i // ns
+        if k != k_trig:
+            k_trig = k
+            if exact:
+                cb = math.cos(beta[k])
+                sb = math.sin(beta[k])
+            else:
+                cb = 1.0
+                sb = beta[k]
+            cps = math.cos(psib[k])
+            sps = math.sin(psib[k])
         alpha = u[i, 0]
         speed = u[i, 4]
         q_dyn = 0.5 * rho * speed * speed
@@ -937,14 +1496,6 @@ def _loads_kernel(
         m_p[i] = mp
         w = dx[i] * radius
         xe = x[i] - e
-        if exact:
-            cb = math.cos(beta[k])
-            sb = math.sin(beta[k])
-        else:
-            cb = 1.0
-            sb = beta[k]
-        cps = math.cos(psib[k])
-        sps = math.sin(psib[k])
         d_t = fn * cb * w
         blade_sums[0, k] += fn * xe * radius * w
         blade_sums[1, k] += mp * w
