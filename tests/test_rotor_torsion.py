@@ -59,6 +59,61 @@ def test_torsion_obeys_its_equation_of_motion():
         assert abs(got - want) <= 0.01 * abs(want) + 1e-6, (n, got, want)
 
 
+def test_elastic_torsion_mode():
+    """The first elastic torsion mode (root_ratio 0.7): the section pitch carries phi(x) times the modal twist, with
+    ``phi(s) = cos(gamma (1 - s))``, ``cos(gamma) = 0.7``, the mode of a uniform blade on a root spring with a free
+    tip (written out here from the beam equation, not taken from the code); the recorded modal moment is
+    ``sum phi(x) M_pitch dr`` of the stations' loads; and the modal coordinate obeys the oscillator equation with
+    the generalized inertia ``I_theta sum phi^2 dx / sum dx`` (as in the rigid case above)."""
+    text = (EXAMPLES / "rotor_uh60a_low_thrust.toml").read_text().replace("stations = 40", "stations = 12")
+    text = text.replace("max_revolutions = 30", "max_revolutions = 60\nmin_revolutions = 6")
+    runs = {}
+    for name, block in (("none", None), ("modal", _with_torsion(text, 4.1, 1.6, 0.05) + "")):
+        body = (
+            text
+            if block is None
+            else block.replace("damping_ratio = 0.05\n", "damping_ratio = 0.05\nroot_ratio = 0.7\n")
+        )
+        case = load_rotor_case(text=body, base=EXAMPLES)
+        _, solver = case.solvers("static")
+        runs[name] = (case, solver.solve(case.initial))
+    case, res = runs["modal"]
+    assert res.converged
+    blade, rotor = case.rotor.blade, case.rotor
+    s = (blade.r - blade.hinge_offset) / (1.0 - blade.hinge_offset)
+    phi = np.cos(math.acos(0.7) * (1.0 - s))
+    q = np.radians(res.blade["theta_el_deg"])
+    # kinematics: the pitch of every station is the rigid pitch plus phi(x) q (same prescribed controls; the two
+    # runs' azimuths differ by the rounding of the azimuth summed over different numbers of revolutions, ~1e-9 deg)
+    d_theta = np.radians(res.maps["theta_deg"] - runs["none"][1].maps["theta_deg"])
+    assert np.max(np.abs(res.psi_deg - runs["none"][1].psi_deg)) < 1e-7
+    assert np.max(np.abs(d_theta - phi[None, :] * q[:, None])) < 1e-9
+    assert abs(_harmonic(q, res.psi_deg, 0)) > 0.005
+    # the generalized force: sum over the stations of phi M_pitch dr, M_pitch = (rho/2) V^2 c^2 C_M
+    rho = case.condition.density_kg_m3
+    m_pitch = 0.5 * rho * res.maps["speed_m_s"] ** 2 * blade.chord_m[None, :] ** 2 * res.maps["cm"]
+    gen = np.sum(phi[None, :] * m_pitch * blade.dr[None, :] * rotor.radius_m, axis=1)
+    assert np.max(np.abs(gen - res.blade["pitch_moment_n_m"])) <= 1e-10 * np.max(np.abs(gen))
+    # the modal equation with the generalized inertia
+    inertia = 1.6 * np.sum(phi**2 * blade.dr) / np.sum(blade.dr)
+    force = res.blade["pitch_moment_n_m"] / (inertia * rotor.omega_rad_s**2)
+    nu, zeta = 4.1, 0.05
+    for n in range(4):
+        want = _harmonic(force, res.psi_deg, n) / (nu * nu - n * n + 2j * zeta * nu * n)
+        got = _harmonic(q, res.psi_deg, n)
+        assert abs(got - want) <= 0.01 * abs(want) + 1e-6, (n, got, want)
+
+
+@pytest.mark.parametrize("value", [0.0, -0.2, 1.5, float("nan")])
+def test_bad_torsion_root_ratio_is_a_one_line_error(value):
+    text = (EXAMPLES / "rotor_uh60a_c9017.toml").read_text()
+    assert "damping_ratio = 0.03" in text
+    with pytest.raises(CaseFileError, match=r"torsion root_ratio .* must be in \(0, 1\], got") as err:
+        load_rotor_case(text=text.replace("damping_ratio = 0.03", f"damping_ratio = 0.03\nroot_ratio = {value}"),
+                        base=EXAMPLES)  # fmt: skip
+    assert "\n" not in str(err.value)
+
+
 @pytest.mark.parametrize(
     ("key", "value", "match"),
     [

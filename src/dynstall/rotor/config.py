@@ -23,10 +23,11 @@ with dynstall, e.g. ``"sc1095_genhel.c81"``)::
     [rotor.twist]
     r = [0.0, 0.5, 1.0]
     deg = [0.0, -4.0, -8.0]
-    [rotor.torsion]                  # optional rigid torsion degree of freedom
+    [rotor.torsion]                  # optional torsion degree of freedom (rigid pitch or first elastic mode)
     frequency_per_rev = 4.1
     inertia_kg_m2 = 2.0
     damping_ratio = 0.03
+    root_ratio = 1.0                 # elastic twist at the root / at the tip (1: rigid pitch mode)
 
     [[airfoil]]                      # one or more radial zones [from_r, to_r)
     name = "SC1095"
@@ -175,7 +176,7 @@ SCHEMA = {
     },
 }
 TABLE_KEYS = {"twist": {"r": list, "deg": list}, "chord": {"r": list, "m": list}}
-TORSION_KEYS = {"frequency_per_rev": NUM, "inertia_kg_m2": NUM, "damping_ratio": NUM}
+TORSION_KEYS = {"frequency_per_rev": NUM, "inertia_kg_m2": NUM, "damping_ratio": NUM, "root_ratio": NUM}
 
 
 def _type_name(t) -> str:
@@ -388,6 +389,7 @@ def _build(label, base, data, airfoils, path) -> RotorCase:
             float(_need(label, tt, "rotor.torsion", "frequency_per_rev")),
             float(_need(label, tt, "rotor.torsion", "inertia_kg_m2")),
             float(tt.get("damping_ratio", 0.0)),
+            float(tt.get("root_ratio", 1.0)),
         )
     blade = Blade(
         r=x,

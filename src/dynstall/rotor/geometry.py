@@ -37,12 +37,20 @@ def _positive(name: str, value: float, unit: str) -> float:
 
 @dataclass(frozen=True)
 class Torsion:
-    """Optional rigid torsion degree of freedom of each blade (pitch-link / control-system flexibility).
+    """Optional torsion degree of freedom of each blade: the rigid pitch-link mode or the first elastic mode.
 
-    ``theta_el'' + 2 zeta nu theta_el' + nu^2 theta_el = M_pitch / (I_theta Omega^2)``: the
-    whole blade rotates about its feathering axis (taken at the quarter chord) against a spring; ``nu`` is the
-    rotating torsion frequency including the propeller moment [/rev]; ``M_pitch`` the aerodynamic quarter-chord
-    moment summed over the span.
+    ``q'' + 2 zeta nu q' + nu^2 q = Q / (I* Omega^2)`` for the modal coordinate ``q`` (the elastic twist at the
+    tip), with the elastic twist ``theta_el(x) = phi(x) q`` about the feathering axis (taken at the quarter chord);
+    ``nu`` is the rotating torsion frequency including the propeller moment [/rev], ``Q = sum phi M_pitch dr`` the
+    generalized aerodynamic quarter-chord moment of every station and ``I* = I_theta int phi^2 dx / int dx`` the
+    generalized inertia, the section inertia taken uniform over the stations.
+
+    The mode shape ``phi`` is the first torsion mode of a uniform blade (torsional stiffness and inertia uniform)
+    restrained at its root by the pitch-link and control-system spring and free at its tip: ``GJ theta'' + (omega^2
+    - Omega^2) i_theta theta = 0`` with ``theta'(tip) = 0`` gives ``phi(s) = cos(gamma (1 - s))`` over the blade's
+    span fraction ``s`` from the root (hinge) to the tip, and ``root_ratio = phi(0) = cos(gamma)`` sets the spring
+    against the blade's stiffness (``gamma tan(gamma) = k_s L / GJ``).  ``root_ratio = 1`` (the default) is the
+    rigid pitch mode (an infinitely stiff blade on its spring: ``phi = 1``).
 
     Parameters
     ----------
@@ -52,17 +60,47 @@ class Torsion:
         Blade inertia about the feathering axis ``I_theta`` [kg m^2].
     damping_ratio : float
         Structural damping ratio ``zeta`` [-].
+    root_ratio : float
+        Elastic twist at the root over that at the tip, in (0, 1] (1: the rigid pitch mode).
     """
 
     frequency_per_rev: float
     inertia_kg_m2: float
     damping_ratio: float = 0.0
+    root_ratio: float = 1.0
 
     def __post_init__(self):
         _positive("torsion frequency_per_rev", self.frequency_per_rev, "/rev")
         _positive("torsion inertia_kg_m2", self.inertia_kg_m2, "kg m^2")
         if not 0.0 <= self.damping_ratio < 1.0:
             raise ParameterError(f"torsion damping_ratio must be in [0, 1), got {self.damping_ratio!r}")
+        if not (math.isfinite(self.root_ratio) and 0.0 < self.root_ratio <= 1.0):
+            raise ParameterError(
+                f"torsion root_ratio (elastic twist at the root over that at the tip) must be in (0, 1], got "
+                f"{self.root_ratio!r}; 1 is the rigid pitch mode"
+            )
+
+    @property
+    def is_rigid(self) -> bool:
+        """True for the rigid pitch mode (``phi = 1``)."""
+        return self.root_ratio == 1.0
+
+    def shape(self, x, hinge_offset: float) -> np.ndarray:
+        """``phi`` at the stations ``x = r/R`` (span fraction from the hinge ``hinge_offset`` to the tip)."""
+        x = np.asarray(x, dtype=float)
+        if self.is_rigid:
+            return np.ones_like(x)
+        gamma = math.acos(self.root_ratio)
+        s = (x - hinge_offset) / (1.0 - hinge_offset)
+        return np.cos(gamma * (1.0 - s))
+
+    def generalized_inertia(self, x, dx, hinge_offset: float) -> float:
+        """``I* = I_theta sum phi^2 dx / sum dx`` [kg m^2] over the stations (``I_theta`` for the rigid mode)."""
+        if self.is_rigid:
+            return self.inertia_kg_m2
+        phi = self.shape(x, hinge_offset)
+        dx = np.asarray(dx, dtype=float)
+        return self.inertia_kg_m2 * float(np.sum(phi * phi * dx) / np.sum(dx))
 
 
 @dataclass

@@ -289,6 +289,10 @@ class RotorSolver:
         self.es_over_i = b.hinge_offset * r.radius_m * b.flap_moment_kg_m / b.flap_inertia_kg_m2
         self.k_over_i = b.flap_spring_n_m_rad / (b.flap_inertia_kg_m2 * r.omega_rad_s**2)
         self.precone = b.precone_deg * DEG
+        # torsion mode shape at every section (ones: the rigid pitch mode, or no torsion) and its generalized inertia
+        tor = b.torsion
+        self.phi_t = np.ones(self.n) if tor is None else np.tile(tor.shape(b.r, b.hinge_offset), self.nb)
+        self.torsion_inertia = None if tor is None else tor.generalized_inertia(b.r, b.dr, b.hinge_offset)
         # tip-loss factor on lift for the B-factor model: fraction of each panel inside x <= B
         lo = self.x - 0.5 * self.dx
         if r.tip_loss == "b-factor":
@@ -492,6 +496,7 @@ class RotorSolver:
             s.ds_alpha_limit_deg * DEG,
             s.ds_min_speed_ratio * r.tip_speed,
             self.dt,
+            self.phi_t,
         )
         kin_out = (w["u"], w["phi"], w["theta"], w["lam"], w["u_t"], w["u_p"], w["use"])
         loads_a = (self.bank is None, s.linear_lift_slope, s.linear_cd0)
@@ -514,6 +519,7 @@ class RotorSolver:
             w["cc"],
             w["cl_eff"],
             w["blade_sums"],
+            self.phi_t,
         )
         tor = b.torsion
         forcing = (
@@ -524,7 +530,7 @@ class RotorSolver:
             self.nu2,
             self.es_over_i,
             tor is not None,
-            tor.inertia_kg_m2 * r.omega_rad_s**2 if tor is not None else 1.0,
+            self.torsion_inertia * r.omega_rad_s**2 if tor is not None else 1.0,
         )
         args = (kin_a, kin_b, kin_out, loads_a, loads_b, loads_c, forcing)
         self._arguments = (ctl, args)
@@ -1323,6 +1329,7 @@ def _kinematics_kernel(
     alpha_limit,
     min_speed,
     dt,
+    phi_t,
     alpha_hist,
     q_hist,
     n_hist,
@@ -1358,8 +1365,8 @@ def _kinematics_kernel(
         else:
             ut = x[i] + mu * sps  # small angles (J80 ch. 5)
             up = lam + xe * dbeta[k] + mu * beta[k] * cps
-        theta = th75 + tw[i] + th1c * cps + th1s * sps + th_el[k]
-        theta_rate = omega * (-th1c * sps + th1s * cps + dth_el[k])
+        theta = th75 + tw[i] + th1c * cps + th1s * sps + phi_t[i] * th_el[k]  # elastic twist phi(x) q
+        theta_rate = omega * (-th1c * sps + th1s * cps + phi_t[i] * dth_el[k])
         for j in range(hn.shape[0]):  # prescribed higher-harmonic pitch
             cn_ = math.cos(hn[j] * ps)
             sn_ = math.sin(hn[j] * ps)
@@ -1439,11 +1446,13 @@ def _loads_kernel(
     cc_out,
     cl_out,
     blade_sums,
+    phi_t,
     hub,
 ):
     """Section loads (module docstring, step 4), their span integrals per blade and the hub sums.
 
-    ``blade_sums`` rows: flap moment about the hinge, quarter-chord moment, blade thrust.  ``hub``: thrust,
+    ``blade_sums`` rows: flap moment about the hinge, quarter-chord moment (weighted by the torsion mode shape
+    ``phi_t``: the generalized force of the torsion mode), blade thrust.  ``hub``: thrust,
     torque, H force, Y force, thrust moments (sin, cos), induced power, profile power.
     """
     n = x.shape[0]
@@ -1498,7 +1507,7 @@ def _loads_kernel(
         xe = x[i] - e
         d_t = fn * cb * w
         blade_sums[0, k] += fn * xe * radius * w
-        blade_sums[1, k] += mp * w
+        blade_sums[1, k] += phi_t[i] * mp * w  # generalized moment of the torsion mode
         blade_sums[2, k] += d_t
         hub[0] += d_t  # thrust
         hub[1] += fx * (e + xe * cb) * radius * w  # torque
