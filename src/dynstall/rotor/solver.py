@@ -46,7 +46,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..kernels.inputs import STEP_OK
 from ..models.base import U_DT, U_MACH, U_SPEED, Y_CD, Y_CL, Y_CM, Y_F
-from ..numerics import jit
+from ..numerics import jit, jit_inline
 from .geometry import DEG, Controls, FlightCondition, Rotor
 from .inflow import Inflow, InflowState
 from .results import RotorResult, first_harmonics
@@ -977,6 +977,54 @@ def _record_kernel(
         r_thrust[row, k] = blade_sums[2, k]
 
 
+@jit_inline
+def _march_kinematics(
+    j, psi, h, blade_offset, beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, theta_el, dtheta_el, acc_theta, f_theta,
+    f_theta_prev, torsion, nu2_t, c_t, lam_extra, per_step, lam0, lamc, lams, kin_a, kin_b, alpha_hist, q_hist,
+    n_hist, kin_out,
+):  # fmt: skip
+    """The start of azimuth step ``j`` of a compiled march: the Newmark predictor of the flap (and torsion) states,
+    the new azimuth and the section kinematics (:func:`_kinematics_kernel`, into ``kin_out``), as
+    :meth:`RotorSolver._advance` does them.  Returns ``(psi, psib, beta, dbeta, theta_el, dtheta_el)``."""
+    beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
+    if torsion:
+        theta_el, dtheta_el = _extrapolated_newmark(
+            theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
+        )
+    psi += h
+    psib = psi + blade_offset
+    lam_row = lam_extra[j] if per_step else lam_extra[0]
+    _kinematics_kernel(
+        psib, beta, dbeta, theta_el, dtheta_el, *kin_a, lam0, lamc, lams, lam_row, *kin_b, alpha_hist, q_hist, n_hist,
+        *kin_out,
+    )  # fmt: skip
+    return psi, psib, beta, dbeta, theta_el, dtheta_el
+
+
+@jit_inline
+def _march_loads(loads_a, cl, cd, cm, loads_b, psib, beta, loads_c, forcing):
+    """The section loads, their span and hub sums (:func:`_loads_kernel`) and the flap and torsion forcing
+    (:func:`_forcing_kernel`) of a compiled march's step: ``(hub, f_beta_new, f_theta_new)``."""
+    hub = np.zeros(8)
+    _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
+    fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
+    _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+    return hub, fb_new, ft_new
+
+
+@jit_inline
+def _march_forcing(fb_new, ft_new, beta, f_beta, nu2, torsion, theta_el, dtheta_el, f_theta, f_theta_prev, acc_theta,
+                   nu2_t, c_t):  # fmt: skip
+    """The end of a compiled march's step: the forcing history and the accelerations of the Newmark rule.
+    Returns ``(f_beta_prev, f_beta, acc_beta, f_theta_prev, f_theta, acc_theta)``."""
+    f_beta_prev, f_beta = f_beta, fb_new
+    acc_beta = fb_new - nu2 * beta
+    if torsion:
+        f_theta_prev, f_theta = f_theta, ft_new
+        acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+    return f_beta_prev, f_beta, acc_beta, f_theta_prev, f_theta, acc_theta
+
+
 @jit
 def _march_static(
     n_steps,
@@ -1029,31 +1077,11 @@ def _march_static(
     """
     u, use = kin_out[0], kin_out[6]
     for j in range(n_steps):
-        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
-        if torsion:
-            theta_el, dtheta_el = _extrapolated_newmark(
-                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
-            )
-        psi += h
-        psib = psi + blade_offset
-        lam_row = lam_extra[j] if per_step else lam_extra[0]
-        _kinematics_kernel(
-            psib,
-            beta,
-            dbeta,
-            theta_el,
-            dtheta_el,
-            *kin_a,
-            lam0,
-            lamc,
-            lams,
-            lam_row,
-            *kin_b,
-            alpha_hist,
-            q_hist,
-            n_hist,
-            *kin_out,
-        )
+        psi, psib, beta, dbeta, theta_el, dtheta_el = _march_kinematics(
+            j, psi, h, blade_offset, beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, theta_el, dtheta_el, acc_theta,
+            f_theta, f_theta_prev, torsion, nu2_t, c_t, lam_extra, per_step, lam0, lamc, lams, kin_a, kin_b,
+            alpha_hist, q_hist, n_hist, kin_out,
+        )  # fmt: skip
         if tables is None:
             cl = cd = cm = zeros
             y = no_outputs[0]
@@ -1065,10 +1093,7 @@ def _march_static(
             cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
             fsep = y[:, Y_F]
             flags = use
-        hub = np.zeros(8)
-        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
-        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
-        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        hub, fb_new, ft_new = _march_loads(loads_a, cl, cd, cm, loads_b, psib, beta, loads_c, forcing)
         _record_kernel(
             j,
             full,
@@ -1096,11 +1121,21 @@ def _march_static(
             no_outputs,
             *record,
         )
-        f_beta_prev, f_beta = f_beta, fb_new
-        acc_beta = fb_new - nu2 * beta
-        if torsion:
-            f_theta_prev, f_theta = f_theta, ft_new
-            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+        f_beta_prev, f_beta, acc_beta, f_theta_prev, f_theta, acc_theta = _march_forcing(
+            fb_new,
+            ft_new,
+            beta,
+            f_beta,
+            nu2,
+            torsion,
+            theta_el,
+            dtheta_el,
+            f_theta,
+            f_theta_prev,
+            acc_theta,
+            nu2_t,
+            c_t,
+        )
     return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
 
 
@@ -1163,31 +1198,11 @@ def _march_model(
     u, use = kin_out[0], kin_out[6]
     status[0] = 0
     for j in range(n_steps):
-        beta, dbeta = _extrapolated_newmark(beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, 0.0, h)
-        if torsion:
-            theta_el, dtheta_el = _extrapolated_newmark(
-                theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev, nu2_t, c_t, h
-            )
-        psi += h
-        psib = psi + blade_offset
-        lam_row = lam_extra[j] if per_step else lam_extra[0]
-        _kinematics_kernel(
-            psib,
-            beta,
-            dbeta,
-            theta_el,
-            dtheta_el,
-            *kin_a,
-            lam0,
-            lamc,
-            lams,
-            lam_row,
-            *kin_b,
-            alpha_hist,
-            q_hist,
-            n_hist,
-            *kin_out,
-        )
+        psi, psib, beta, dbeta, theta_el, dtheta_el = _march_kinematics(
+            j, psi, h, blade_offset, beta, dbeta, acc_beta, f_beta, f_beta_prev, nu2, theta_el, dtheta_el, acc_theta,
+            f_theta, f_theta_prev, torsion, nu2_t, c_t, lam_extra, per_step, lam0, lamc, lams, kin_a, kin_b,
+            alpha_hist, q_hist, n_hist, kin_out,
+        )  # fmt: skip
         n_start, _n_cont, n_static = _partition(use, active, False, index)
         _harmless_rows(u, use, rows)
         code = _model_step(
@@ -1206,31 +1221,32 @@ def _march_model(
             status[0], status[1], status[2] = 2, bad, j
             break
         cl, cd, cm = y[:, Y_CL], y[:, Y_CD], y[:, Y_CM]
-        hub = np.zeros(8)
-        _loads_kernel(*loads_a, cl, cd, cm, *loads_b, psib, beta, *loads_c, hub)
-        fb_new, ft_new = np.empty(beta.shape[0]), np.empty(beta.shape[0])
-        _forcing_kernel(loads_c[16], beta, *forcing, fb_new, ft_new)
+        hub, fb_new, ft_new = _march_loads(loads_a, cl, cd, cm, loads_b, psib, beta, loads_c, forcing)
         _record_kernel(
             j, full, u, y[:, Y_F], y, cd, cm, loads_c[15], loads_c[13], loads_c[14], loads_b[3], loads_b[4],
             loads_b[5], loads_b[6], loads_c[10], loads_c[11], loads_c[12], use, hub, beta, theta_el, loads_c[16], True,
             model_outputs, *record,
         )  # fmt: skip
-        f_beta_prev, f_beta = f_beta, fb_new
-        acc_beta = fb_new - nu2 * beta
-        if torsion:
-            f_theta_prev, f_theta = f_theta, ft_new
-            acc_theta = ft_new - nu2_t * theta_el - c_t * dtheta_el
+        f_beta_prev, f_beta, acc_beta, f_theta_prev, f_theta, acc_theta = _march_forcing(
+            fb_new,
+            ft_new,
+            beta,
+            f_beta,
+            nu2,
+            torsion,
+            theta_el,
+            dtheta_el,
+            f_theta,
+            f_theta_prev,
+            acc_theta,
+            nu2_t,
+            c_t,
+        )
     return psi, beta, dbeta, acc_beta, f_beta, f_beta_prev, theta_el, dtheta_el, acc_theta, f_theta, f_theta_prev
 
 
 #: The names the generated module of :func:`_model_march` takes from this module and :mod:`.sections`.
-_MARCH_NAMES = (
-    "_extrapolated_newmark",
-    "_kinematics_kernel",
-    "_loads_kernel",
-    "_forcing_kernel",
-    "_record_kernel",
-)
+_MARCH_NAMES = ("_march_kinematics", "_march_loads", "_march_forcing", "_record_kernel")
 _MARCH_SECTION_NAMES = ("_partition", "_harmless_rows", "_first_nonfinite", "static_lookup")
 _MARCHES: dict = {}
 
