@@ -227,14 +227,15 @@ class PetersHeState:
         if not (self.is_periodic or target.is_periodic):
             return PetersHeState(mix(self.alpha, target.alpha), mix(self.beta, target.beta))
         orders = target.orders if target.is_periodic else self.orders
-        ak_old, bk_old = self._harmonics_like(orders, target)
-        ak_new, bk_new = target._harmonics_like(orders, self)
+        ak_old, bk_old = self._harmonics_like(orders)
+        ak_new, bk_new = target._harmonics_like(orders)
         return PetersHeState(
             mix(self.alpha, target.alpha), mix(self.beta, target.beta), orders, mix(ak_old, ak_new),
             mix(bk_old, bk_new),
         )  # fmt: skip
 
-    def _harmonics_like(self, orders, other) -> tuple[np.ndarray, np.ndarray]:
+    def _harmonics_like(self, orders) -> tuple[np.ndarray, np.ndarray]:
+        """The complex amplitudes of ``orders`` (zeros for a state without harmonics)."""
         if self.is_periodic:
             if not np.array_equal(self.orders, orders):
                 raise SimulationError("Peters-He states with different time harmonics cannot be relaxed together")
@@ -341,8 +342,8 @@ class PetersHe:
         ``tau_c[t, Sc]``, ``tau_s[t, Ss]`` (:meth:`pressure_history`) at the rotor azimuths ``psi[t]``, equally
         spaced over one revolution; ``orders``: the harmonics of ``psi`` to resolve (each below half the number of
         samples).  The mean states are :meth:`steady` of the mean coefficients; harmonic ``k`` solves
-        ``(i k [M] + [V][L]^-1) {alpha_k} = 1/2 {tau_k}`` (module docstring) with ``[L]``, ``[V]`` at that mean
-        inflow, ``tau_k = (2/N) sum_t tau(t) e^(-i k psi_t)``.
+        ``(i k [M] + [J]) {alpha_k} = 1/2 {tau_k}`` (module docstring), ``[J]`` the Jacobian of ``[V][L]^-1
+        {alpha}`` at the mean states (:meth:`_jacobian`), ``tau_k = (2/N) sum_t tau(t) e^(-i k psi_t)``.
         """
         psi = np.asarray(psi, dtype=float)
         orders = np.asarray(orders, dtype=int)
