@@ -27,6 +27,7 @@ D. A. Peters and N. HaQuang, "Dynamic inflow for practical applications", JAHS 3
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 from ..errors import ParameterError, SimulationError, closest
@@ -236,7 +237,8 @@ class Inflow:
             state_indices(self.harmonics)  # validates
             if self.dynamic_harmonics is None:
                 object.__setattr__(self, "dynamic_harmonics", DEFAULT_DYNAMIC_HARMONICS)
-            if int(self.dynamic_harmonics) != self.dynamic_harmonics or not 0 <= self.dynamic_harmonics <= 8:
+            k = self.dynamic_harmonics
+            if isinstance(k, bool) or not isinstance(k, numbers.Integral) or not 0 <= k <= 8:
                 raise ParameterError(
                     f"Peters-He dynamic_harmonics must be an integer in [0, 8] (0: the steady solution), "
                     f"got {self.dynamic_harmonics!r}"
