@@ -17,7 +17,8 @@ Two files are written (their provenance is in ``src/dynstall/data/NOTICE``):
     The same table with the smoother, higher-C_Lmax "CFD" SC1095 table of anandaero747/bemt-rotor
     (alpha = -10..20 deg, step 1) in place of GenHel's values for M <= 0.5 inside -10..20 deg (its M = 0 column
     is also used at M = 0.1 and 0.2, as its M = 0.3 column equals its M = 0 column); GenHel values elsewhere.
-    It is the second table of the C_Lmax sensitivity study (Nguyen & Johnson 1998 report that Leishman-Beddoes depends on it).
+    It is the second table of the C_Lmax sensitivity study (Nguyen & Johnson 1998 report that Leishman-Beddoes
+    depends on it).
 """
 
 from __future__ import annotations
