@@ -190,15 +190,22 @@ def test_zero_flap_batch_is_hgm(naca0012_polar, family):
 
 
 # ----------------------------------------------------------------------------- refusals
+def _same_refusal(error, model, polar, motion) -> str:
+    """``simulate`` and a batch run with ``motion`` beside a plain pitch both raise ``error``, with one message
+    (returned)."""
+    with pytest.raises(error) as want:
+        simulate(model, polar, motion)
+    with pytest.raises(error) as got:
+        run_batch(model, polar, [_pitch(cycles=1), motion])
+    assert str(got.value) == str(want.value)
+    return str(got.value)
+
+
 def test_models_without_flap_terms_refuse_a_deflected_flap(naca0012_polar):
     """The batch kernels refuse a flap for hgm with simulate()'s own one-line error, over motions and arrays."""
     m = FlappedMotion(_pitch(cycles=1), SinusoidalFlap(amplitude_deg=3.0))
-    with pytest.raises(SimulationError) as want:
-        simulate("hgm", naca0012_polar, m)
-    with pytest.raises(SimulationError) as got:
-        run_batch("hgm", naca0012_polar, [_pitch(cycles=1), m])
-    assert str(got.value) == str(want.value)
-    assert "\n" not in str(got.value)
+    message = _same_refusal(SimulationError, "hgm", naca0012_polar, m)
+    assert "\n" not in message
     s = Sections("hgm", naca0012_polar, n=2, chord=0.61)
     with pytest.raises(SimulationError, match=r"hgm has no trailing-edge flap terms, but the input arrays deflect"):
         s.run_arrays(np.full(100, 0.1), dt=1e-4, speed=100.0, flap=np.linspace(0.0, 0.02, 100))
@@ -207,11 +214,7 @@ def test_models_without_flap_terms_refuse_a_deflected_flap(naca0012_polar):
 
 def test_flap_outside_the_flap_polars_is_refused(family):
     m = FlappedMotion(_pitch(cycles=1), SinusoidalFlap(amplitude_deg=12.0))
-    with pytest.raises(PolarError) as want:
-        simulate("ateflap", family, m)
-    with pytest.raises(PolarError) as got:
-        run_batch("ateflap", family, [_pitch(cycles=1), m])
-    assert str(got.value) == str(want.value)
+    _same_refusal(PolarError, "ateflap", family, m)
     s = Sections("ateflap", family, n=2, chord=0.5)
     flap = np.zeros((2, 50))
     flap[1, 20] = 11 * DEG

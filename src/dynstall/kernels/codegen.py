@@ -385,11 +385,30 @@ def source_hash(model_cls, kp_type=None, *, batch: bool = True) -> str:
     if kp_type is not None:
         files.add(Path(sys.modules[kp_type.__module__].__file__))
     files.add(here.parent / "models" / "base.py")
-    h = hashlib.sha1()
+    return files_digest(files)
+
+
+def files_digest(files, prefix: bytes = b"") -> str:
+    """SHA-1 (hex) of ``prefix`` and then the name and contents of every file of ``files`` (sorted by resolved
+    path): the part of a generated module's name that changes with any source it compiles."""
+    h = hashlib.sha1(prefix)
     for p in sorted(Path(f).resolve() for f in files):
         h.update(p.name.encode())
         h.update(p.read_bytes())
     return h.hexdigest()
+
+
+def dependency_digest(fns, prefix: str = "") -> str:
+    """:func:`files_digest` of the source files of ``fns`` and of every compiled function they reach, of this
+    module and :mod:`dynstall.models.base` (its column constants are compiled in), and of ``prefix`` (e.g. a
+    generated module's text) with numba's and Python's versions: the name part of a generated module built around
+    ``fns`` (the rotor's compiled revolution, :mod:`dynstall.rotor.solver`)."""
+    import numba
+
+    files = set(_dependency_files(fns))
+    files.add(Path(__file__).resolve())
+    files.add(Path(__file__).resolve().parent.parent / "models" / "base.py")
+    return files_digest(files, repr((prefix, numba.__version__, sys.version_info[:2])).encode())[:20]
 
 
 def _layout_digest(model_cls, packed: PackedSections) -> str:
@@ -510,13 +529,10 @@ def render_coupled(model_cls, advance: Callable, loads: Callable) -> str:
     loads_mod, loads_name = _function_path(loads, "the structure's loads", model_cls.name)
     files = set(_dependency_files([advance, loads]))
     files.add(Path(__file__).resolve())
-    h = hashlib.sha1(repr((COUPLED_VERSION, harness, numba.__version__, sys.version_info[:2])).encode())
-    for f in sorted(Path(f).resolve() for f in files):
-        h.update(f.name.encode())
-        h.update(f.read_bytes())
+    key = files_digest(files, repr((COUPLED_VERSION, harness, numba.__version__, sys.version_info[:2])).encode())
     step_mod, step_name = _function_path(model_cls.step, "step", model_cls.name)
     return _COUPLED.format(
-        model=f"{step_mod}.{step_name}", structure=f"{advance_mod}.{advance_name}", key=h.hexdigest()[:20],
+        model=f"{step_mod}.{step_name}", structure=f"{advance_mod}.{advance_name}", key=key[:20],
         step_mod=step_mod, step_name=step_name, advance_mod=advance_mod, advance_name=advance_name, loads_mod=loads_mod,
         loads_name=loads_name,
     )  # fmt: skip

@@ -49,8 +49,10 @@ class Torsion:
     restrained at its root by the pitch-link and control-system spring and free at its tip: ``GJ theta'' + (omega^2
     - Omega^2) i_theta theta = 0`` with ``theta'(tip) = 0`` gives ``phi(s) = cos(gamma (1 - s))`` over the blade's
     span fraction ``s`` from the root (hinge) to the tip, and ``root_ratio = phi(0) = cos(gamma)`` sets the spring
-    against the blade's stiffness (``gamma tan(gamma) = k_s L / GJ``).  ``root_ratio = 1`` (the default) is the
-    rigid pitch mode (an infinitely stiff blade on its spring: ``phi = 1``).
+    against the blade's stiffness (``gamma tan(gamma) = k_s L / GJ``): the torsional vibration of a uniform bar
+    with an elastic end restraint (e.g. Meirovitch 1967, *Analytical Methods in Vibrations*, torsional vibration of
+    bars), reduced to one mode by Galerkin's method with that mode.  ``root_ratio = 1`` (the default) is the rigid
+    pitch mode (an infinitely stiff blade on its spring: ``phi = 1``).
 
     Parameters
     ----------
@@ -90,9 +92,9 @@ class Torsion:
         x = np.asarray(x, dtype=float)
         if self.is_rigid:
             return np.ones_like(x)
-        gamma = math.acos(self.root_ratio)
+        gamma = math.acos(self.root_ratio)  # phi(0) = cos(gamma)
         s = (x - hinge_offset) / (1.0 - hinge_offset)
-        return np.cos(gamma * (1.0 - s))
+        return np.cos(gamma * (1.0 - s))  # GJ phi'' = -(omega^2 - Omega^2) i_theta phi, phi'(1) = 0
 
     def generalized_inertia(self, x, dx, hinge_offset: float) -> float:
         """``I* = I_theta sum phi^2 dx / sum dx`` [kg m^2] over the stations (``I_theta`` for the rigid mode)."""

@@ -38,7 +38,6 @@ enters the thrust test.  The solution is reported as not converged (never hidden
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -1259,7 +1258,6 @@ def _model_march(bank: SectionBank):
     Generated like the kernels of :mod:`dynstall.kernels.codegen` into the private cache folder, so that numba
     caches it on disk; its name carries a hash of its text.
     """
-    import hashlib
     import inspect
 
     from ..numerics import NO_JIT
@@ -1275,10 +1273,8 @@ def _model_march(bank: SectionBank):
     key = (step_mod, init_mod)
     if key in _MARCHES:
         return _MARCHES[key]
-    import numba
-
     from ..kernels.cache import load_module
-    from ..kernels.codegen import cache_dir
+    from ..kernels.codegen import cache_dir, dependency_digest
 
     body = inspect.getsource(_march_model)
     head = (
@@ -1293,12 +1289,7 @@ def _model_march(bank: SectionBank):
         f"from {init_mod} import init_many as _model_init\n\n\n"
     )
     src = head + "@jit\n" + body
-    digest = hashlib.sha1(
-        (
-            src + inspect.getsource(sys.modules[__name__]) + inspect.getsource(sys.modules[SectionBank.__module__])
-        ).encode()
-        + repr((numba.__version__, sys.version_info[:2])).encode()
-    ).hexdigest()[:20]
+    digest = dependency_digest([_march_model], src)  # every source the march compiles, and its own text
     try:
         mod = load_module(f"dynstall_rotor_march_{digest}", cache_dir(), src)
     except (OSError, ImportError):  # pragma: no cover - no writable cache folder: the step-by-step path
@@ -1523,7 +1514,7 @@ def _loads_kernel(
         xe = x[i] - e
         d_t = fn * cb * w
         blade_sums[0, k] += fn * xe * radius * w
-        blade_sums[1, k] += phi_t[i] * mp * w  # generalized moment of the torsion mode
+        blade_sums[1, k] += phi_t[i] * mp * w  # generalized moment of the torsion mode (Galerkin, geometry.Torsion)
         blade_sums[2, k] += d_t
         hub[0] += d_t  # thrust
         hub[1] += fx * (e + xe * cb) * radius * w  # torque
