@@ -7,7 +7,9 @@ Each figure is the wall time of a fresh process (``python -m dynstall.cli ...``,
 * ``import numpy`` (the yardstick), ``import dynstall``, ``dynstall --version``, ``dynstall --help``;
 * ``run first``: ``dynstall run`` of the embedded default case (NACA 0012, frame 10022, 4320 steps, with its plot)
   with empty ``NUMBA_CACHE_DIR`` and ``DYNSTALL_CACHE_DIR`` (a fresh install: nothing compiled), then ``run`` and
-  ``run --no-plot`` again with those caches (warm);
+  ``run --no-plot`` again with those caches (warm: filled by a previous ``dynstall run``, which for this short run
+  interprets and compiles nothing), and ``run (loop built)`` / ``run --no-plot (loop built)``, the same after a
+  ``dynstall run --engine numba`` has built the compiled loop (the state after any long run);
 * ``bench first`` / ``bench``: ``dynstall bench --sections 1000 --steps 1000 --repeats 1``, fresh and warm;
 * ``driver first`` / ``driver``: ``dynstall run --openfast-driver`` on OpenFAST's r-test case with UAMod 2
   (``$DYNSTALL_SHARED`` or ``../shared``; left out when absent), fresh and warm;
@@ -52,8 +54,10 @@ def _driver() -> Path | None:
     return p if p.is_file() else None
 
 
-def commands(out: Path) -> dict[str, tuple[list[str], bool]]:
-    """``name: (command, fresh caches)`` of every figure."""
+def commands(out: Path) -> dict[str, tuple]:
+    """``name: (command, fresh caches[, untimed warm-up command])`` of every figure (the warm-up of a warm figure is
+    the command itself unless given)."""
+    built = [*CLI, "run", "--engine", "numba", "--out", str(out / "built")]
     cmds = {
         "import numpy": ([sys.executable, "-c", "import numpy"], False),
         "import dynstall": ([sys.executable, "-c", "import dynstall"], False),
@@ -62,6 +66,8 @@ def commands(out: Path) -> dict[str, tuple[list[str], bool]]:
         "run first": ([*CLI, "run", "--out", str(out / "run")], True),
         "run": ([*CLI, "run", "--out", str(out / "run")], False),
         "run --no-plot": ([*CLI, "run", "--no-plot", "--out", str(out / "run")], False),
+        "run (loop built)": ([*CLI, "run", "--out", str(out / "run")], False, built),
+        "run --no-plot (loop built)": ([*CLI, "run", "--no-plot", "--out", str(out / "run")], False, built),
         "bench first": ([*CLI, "bench", "--sections", "1000", "--steps", "1000", "--repeats", "1"], True),
         "bench": ([*CLI, "bench", "--sections", "1000", "--steps", "1000", "--repeats", "1"], False),
         "rotor": (
@@ -113,13 +119,13 @@ def main(argv=None) -> dict:
         unknown = [n for n in names if n not in cmds]
         if unknown:
             ap.error(f"unknown figures {unknown}; expected some of {list(cmds)}")
-        warm = {}
-        for label in trees:  # the warm caches of each tree, filled by the first (untimed) warm run
-            d = tmp / f"cache-{label}"
-            warm[label] = {"NUMBA_CACHE_DIR": str(d / "numba"), "DYNSTALL_CACHE_DIR": str(d / "dynstall")}
         results: dict = {label: {} for label in trees}
         for name in names:
-            cmd, fresh = cmds[name]
+            cmd, fresh, *warmup = cmds[name]
+            warm = {}
+            for label in trees:  # the warm caches of each tree and figure, filled by the first (untimed) run
+                d = tmp / f"cache-{label}-{len(results[label])}"
+                warm[label] = {"NUMBA_CACHE_DIR": str(d / "numba"), "DYNSTALL_CACHE_DIR": str(d / "dynstall")}
             runs = 1 if fresh else opts.repeats
             times: dict = {label: [] for label in trees}
             cpu: dict = {label: [] for label in trees}
@@ -135,7 +141,7 @@ def main(argv=None) -> dict:
                         env |= {"NUMBA_CACHE_DIR": str(d / "numba"), "DYNSTALL_CACHE_DIR": str(d / "dynstall")}
                     else:
                         env |= warm[label]
-                    dt, dc = _time(cmd, env)
+                    dt, dc = _time(warmup[0] if warmup and not fresh and k == 0 else cmd, env)
                     if fresh or k > 0:
                         times[label].append(dt)
                         cpu[label].append(dc)

@@ -13,7 +13,10 @@ from dynstall import HarmonicMotion, SinusoidalPitch, simulate
 from dynstall.cli import main
 from dynstall.models import base
 from dynstall.numerics import NO_JIT, interpreted, is_compiled, numba_power
+from dynstall.registry import list_models
 from dynstall.simulate import build_model, inputs_from_kinematics
+
+MODEL_NAMES = [entry["name"] for entry in list_models()]
 
 pytestmark = pytest.mark.skipif(NO_JIT, reason="DYNSTALL_NO_JIT=1: nothing is compiled")
 
@@ -45,9 +48,10 @@ class _Compilations(event.Listener):
         pass
 
 
-@pytest.mark.parametrize("model", ["beddoes-leishman", "bl-gonzalez", "hgm"])
+@pytest.mark.parametrize("model", MODEL_NAMES)
 def test_interpreted_step_equals_the_compiled_one(naca0012_polar, model):
-    """Deep stall at time-varying Mach: every output of every step equal, and nothing compiled on the way."""
+    """Deep stall at time-varying Mach: every output of every step equal, and nothing compiled on the way (what
+    lets ``engine="auto"`` choose either engine for any model)."""
     m = HarmonicMotion(
         frequency_hz=7.0, alpha_mean_deg=13, alpha_amp_deg=-7, mach_mean=0.3, mach_amp=0.1, chord_m=0.3, cycles=1,
         steps_per_cycle=400,
@@ -88,6 +92,7 @@ def test_auto_engine_interprets_short_runs_that_are_not_compiled(naca0012_polar,
     ref = simulate("beddoes-leishman", naca0012_polar, _motion())
     assert simulate("beddoes-leishman", naca0012_polar, _motion(), engine="auto").metadata["engine"] == "numba"
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: False)  # as on a fresh install
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     res = simulate("beddoes-leishman", naca0012_polar, _motion(), engine="auto")
     assert res.metadata["engine"] == "python"
     for c in ("cn", "cc", "cl", "cd", "cm", "f"):
@@ -96,8 +101,41 @@ def test_auto_engine_interprets_short_runs_that_are_not_compiled(naca0012_polar,
     assert simulate("beddoes-leishman", naca0012_polar, _motion(), engine="auto").metadata["engine"] == "numba"
 
 
+def test_auto_engine_interprets_short_runs_quicker_than_loading_the_compiled_loop(naca0012_polar, monkeypatch):
+    """Built but not loaded in this process: interpreted while its steps take less than loading the compiled loop
+    would, then compiled for the rest; the same numbers in every case."""
+    motion = _motion(cycles=4)  # 1441 rows: a chunk of 1000 interpreted, then the rest
+    ref = simulate("beddoes-leishman", naca0012_polar, motion)
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
+    monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
+    quick = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
+    assert (quick.metadata["engine"], quick.metadata["engine_reason"]) == ("python", "loading")
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 0.0)  # loading is always quicker: on compiled after a chunk
+    both = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
+    assert (both.metadata["engine"], both.metadata["engine_reason"]) == ("python+numba", "")
+    for res in (quick, both):
+        for c in ("cn", "cc", "cl", "cd", "cm", "f"):
+            assert np.array_equal(getattr(res, c), getattr(ref, c)), c
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: True)  # loaded: compiled from the start
+    assert simulate("beddoes-leishman", naca0012_polar, motion, engine="auto").metadata["engine"] == "numba"
+
+
+def test_cli_records_the_engine_and_is_quiet_about_a_quicker_interpreted_run(tmp_path, monkeypatch):
+    import json
+
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
+    monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
+    r = CliRunner().invoke(main, ["run", "--no-plot", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 0, r.output
+    assert "interpreted" not in r.output
+    assert json.loads((tmp_path / "o" / "metrics.json").read_text())["engine"] == "python"
+    r = CliRunner().invoke(main, ["run", "--no-plot", "--engine", "numba", "--out", str(tmp_path / "o")])
+    assert json.loads((tmp_path / "o" / "metrics.json").read_text())["engine"] == "numba"
+
+
 def test_cli_says_when_it_ran_interpreted(tmp_path, monkeypatch):
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: False)
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     r = CliRunner().invoke(main, ["run", "--no-plot", "--out", str(tmp_path / "o")])
     assert r.exit_code == 0, r.output
     assert "ran the interpreted loop: beddoes-leishman's compiled loop is not built yet" in r.output

@@ -100,8 +100,11 @@ def _plot(res, out: Path, title: str, experiment=None, polar=None) -> Path:
 
 
 def _interpreted_note(engine: str, res, model: str) -> None:
-    """Say so on stderr when ``engine="auto"`` ran the interpreted loop (:meth:`dynstall.models.base.Model.run`)."""
-    if engine == "auto" and res.metadata.get("engine") == "python":
+    """Say so on stderr when ``engine="auto"`` ran the interpreted loop because the compiled one is not built yet
+    (:meth:`dynstall.models.base.Model.run`).  A short run interpreted because that was quicker than loading the
+    compiled loop from the disk cache is not announced (the same numbers, nothing to act on); ``metrics.json``
+    records the engine of every run."""
+    if engine == "auto" and res.metadata.get("engine") == "python" and res.metadata.get("engine_reason") != "loading":
         click.echo(
             f"ran the interpreted loop: {model}'s compiled loop is not built yet, and these {res.n} steps take less "
             "time interpreted than building it (same numbers; --engine numba builds it)",
@@ -269,6 +272,7 @@ def _write_run(res, series, c, path, stage, no_plot, keep_every, last_cycles, ca
         "motion": res.metadata["motion"],
         "parameters": res.metadata["parameters"],
         "version": res.metadata["version"],
+        "engine": res.metadata["engine"],
         "steps": int(res.n),
         "warnings": caught.messages,
     }

@@ -347,6 +347,17 @@ def _interpreted(fn, done: dict):
     return copy
 
 
+def is_loaded(fn, args) -> bool:
+    """Whether this process holds the compiled version of ``fn`` for ``args`` (a call neither compiles nor loads
+    from the disk cache); True when nothing is compiled (``DYNSTALL_NO_JIT``) or ``fn`` is not compiled."""
+    if NO_JIT or not hasattr(fn, "py_func"):
+        return True
+    try:
+        return tuple(fn.typeof_pyval(a) for a in args) in fn.overloads
+    except Exception:  # numba internals of another version
+        return True
+
+
 def is_compiled(fn, args) -> bool:
     """Whether calling the compiled function ``fn`` with ``args`` runs without compiling: this process has that
     version already, or numba's disk cache has it (for this machine, numba and the function's current source).

@@ -197,6 +197,7 @@ def simulate(
         "version": _version.__version__,
         "references": list(mdl.references),
         "engine": run.engine if integrator is None else f"integrate:{integrator}",
+        "engine_reason": run.reason if integrator is None else "",
         "chord_m": kin.chord,
         "interrupted": run.interrupted,
         "polar_has_cm": bool(getattr(data, "has_cm", True)),

@@ -48,6 +48,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import sys
+import time
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, ClassVar
@@ -56,7 +57,7 @@ import numpy as np
 
 from ..errors import ParameterError, SimulationError, closest
 from ..kernels.codegen import GeneratedFunction, defined_function, plain_run_loop  # noqa: F401 (defined_function re-exported)
-from ..numerics import interpreted, is_compiled
+from ..numerics import interpreted, is_compiled, is_loaded
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -78,6 +79,12 @@ Y_COLUMNS = ("cn", "cc", "cl", "cd", "cm", "f")
 #: built yet.  Interpreted, the default case of ``dynstall run`` (4320 steps) takes 0.3 s with Leishman-Beddoes and
 #: 1.1 s with HGM on the development machine, against 10-40 s to compile either model's loop.
 AUTO_INTERPRETED_STEPS = 10_000
+
+#: What loading a model's compiled loop from numba's disk cache costs a process that has not run compiled code yet
+#: (numba's typing and lowering registries, then the kernel) [s].  Measured 0.27-0.51 s per model for the first
+#: compiled run of a process on a 2-core AMD Zen 4 VM (2026-12-21), against 25-220 microseconds per interpreted
+#: step; ``Model.run(engine="auto")`` interprets a short run while its interpreted steps take less than this.
+AUTO_LOAD_SECONDS = 0.25
 
 #: Speed below which the non-dimensional rates are formed with this floor [m/s] (U -> 0 guard).
 SPEED_FLOOR = 0.01
@@ -388,13 +395,17 @@ class ModelRun:
     """Raw output of :meth:`Model.run`: output rows and their column names.
 
     ``interrupted`` is True when the run was stopped (Ctrl-C) and ``y`` holds only the finished rows; ``engine`` is
-    the engine that ran (``"numba"`` or ``"python"``; with ``engine="auto"`` the one chosen).
+    the engine that ran (``"numba"`` or ``"python"``; with ``engine="auto"`` the one chosen, or ``"python+numba"``
+    for a run that started interpreted and went on compiled); ``reason`` why ``engine="auto"`` interpreted the
+    whole run: ``"building"`` (the compiled loop is not built yet) or ``"loading"`` (built, but the run took less
+    time interpreted than loading it would have).
     """
 
     y: np.ndarray
     columns: tuple[str, ...]
     interrupted: bool = False
     engine: str = "numba"
+    reason: str = ""
 
 
 class Model:
@@ -572,11 +583,19 @@ class Model:
         """Run the model over input rows ``u`` (shape ``[n, 7]``) for a section of ``chord`` [m].
 
         ``engine="numba"`` runs the compiled loop; ``"python"`` interprets the same step function
-        (the readable reference).  ``"auto"``: the compiled loop, unless it is not compiled yet (not in numba's
-        disk cache: a fresh install, or the model's code changed) and the run has at most
-        :data:`AUTO_INTERPRETED_STEPS` steps, which then run interpreted, nothing compiled
-        (:func:`dynstall.numerics.interpreted`: the same operations, the same numbers); ``ModelRun.engine`` says
-        which ran.  ``progress`` is an optional callable ``progress(done, total)``.
+        (the readable reference).  ``"auto"`` chooses by what the user waits for, with the same numbers either
+        way (:func:`dynstall.numerics.interpreted`: the same operations in the same order):
+
+        * a run of more than :data:`AUTO_INTERPRETED_STEPS` steps, or one whose compiled loop this process has
+          already loaded, runs compiled;
+        * a shorter run whose compiled loop is not built yet (not in numba's disk cache: a fresh install, or the
+          model's code changed) runs interpreted, nothing compiled;
+        * a shorter run whose compiled loop is on disk but not loaded starts interpreted, and goes on compiled
+          from the first chunk after which its remaining interpreted steps would take longer than loading the
+          compiled loop (:data:`AUTO_LOAD_SECONDS`).
+
+        ``ModelRun.engine`` says which ran (``"python+numba"`` for a run that went on compiled).
+        ``progress`` is an optional callable ``progress(done, total)``.
         A keyboard interrupt stops the run between chunks and returns the finished rows
         (``interrupted=True``), so a long run never loses its finished work.
         """
@@ -586,8 +605,9 @@ class Model:
         x = np.zeros(self.n_states)
         kp = self.kp._replace(chord=float(chord))
         cls = type(self)
+        reason = ""
         if engine == "auto":
-            engine = self._auto_engine(kp, x, u, y)
+            engine, reason = self._auto_engine(kp, x, u, y)
         if engine == "numba":
             init, loop = cls.init, cls.run_loop
         elif engine in ("python", "interpreted"):
@@ -600,27 +620,36 @@ class Model:
         else:
             raise ValueError(f"engine must be 'numba', 'python' or 'auto', got {engine!r}")
         ran = "numba" if engine == "numba" else "python"
-        init(kp, x, u[0], y[0])
+        switch = reason == "loading"  # interpreted while that is quicker than loading the compiled loop
         chunk = self.CHUNK if engine == "numba" else 1000
+        started = time.perf_counter()
+        init(kp, x, u[0], y[0])
         done = 1
         try:
-            for start in range(1, n, chunk):
-                stop = min(n, start + chunk)
-                loop(kp, x, u[start:stop], y[start:stop])
+            while done < n:
+                stop = min(n, done + chunk)
+                loop(kp, x, u[done:stop], y[done:stop])
                 done = stop
                 if progress is not None:
                     progress(stop, n)
+                if switch and (time.perf_counter() - started) * (n - done) / done > AUTO_LOAD_SECONDS:
+                    loop, chunk, ran, switch, reason = cls.run_loop, self.CHUNK, "python+numba", False, ""
         except KeyboardInterrupt:
-            return ModelRun(y=y[:done], columns=self.output_columns, interrupted=True, engine=ran)
-        return ModelRun(y=y, columns=self.output_columns, engine=ran)
+            return ModelRun(y=y[:done], columns=self.output_columns, interrupted=True, engine=ran, reason=reason)
+        return ModelRun(y=y, columns=self.output_columns, engine=ran, reason=reason)
 
-    def _auto_engine(self, kp, x, u, y) -> str:
-        """``"numba"``, or ``"interpreted"`` for a short run whose compiled loop is not built (see :meth:`run`)."""
+    def _auto_engine(self, kp, x, u, y) -> tuple[str, str]:
+        """``(engine, reason)`` for ``engine="auto"`` (see :meth:`run`): ``("numba", "")``, or ``("interpreted",
+        "building")`` for a short run whose compiled loop is not built, or ``("interpreted", "loading")`` for one
+        whose compiled loop is built but not loaded in this process."""
         cls = type(self)
         if u.shape[0] > AUTO_INTERPRETED_STEPS:
-            return "numba"
-        ready = is_compiled(cls.init, (kp, x, u[0], y[0])) and is_compiled(cls.run_loop, (kp, x, u[1:], y[1:]))
-        return "numba" if ready else "interpreted"
+            return "numba", ""
+        args = ((kp, x, u[0], y[0]), (kp, x, u[1:], y[1:]))
+        if is_loaded(cls.init, args[0]) and is_loaded(cls.run_loop, args[1]):
+            return "numba", ""
+        ready = is_compiled(cls.init, args[0]) and is_compiled(cls.run_loop, args[1])
+        return "interpreted", "loading" if ready else "building"
 
     @classmethod
     def info(cls) -> dict:
