@@ -272,7 +272,7 @@ def _write_run(res, series, c, path, stage, no_plot, keep_every, last_cycles, ca
         "motion": res.metadata["motion"],
         "parameters": res.metadata["parameters"],
         "version": res.metadata["version"],
-        "engine": res.metadata["engine"],
+        "engine": res.metadata.get("engine"),
         "steps": int(res.n),
         "warnings": caught.messages,
     }
