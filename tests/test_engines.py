@@ -106,11 +106,13 @@ def test_auto_engine_interprets_short_runs_quicker_than_loading_the_compiled_loo
     would, then compiled for the rest; the same numbers in every case."""
     motion = _motion(cycles=4)  # 1441 rows: a chunk of 1000 interpreted, then the rest
     ref = simulate("beddoes-leishman", naca0012_polar, motion)
+    monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
     monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
     quick = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
     assert (quick.metadata["engine"], quick.metadata["engine_reason"]) == ("python", "loading")
-    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 0.0)  # loading is always quicker: on compiled after a chunk
+    monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 1e-9)  # loading is always quicker: on compiled after a chunk
     both = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
     assert (both.metadata["engine"], both.metadata["engine_reason"]) == ("python+numba", "")
     for res in (quick, both):
@@ -120,9 +122,24 @@ def test_auto_engine_interprets_short_runs_quicker_than_loading_the_compiled_loo
     assert simulate("beddoes-leishman", naca0012_polar, motion, engine="auto").metadata["engine"] == "numba"
 
 
+def test_auto_engine_loads_the_compiled_loop_once_a_process_has_interpreted_long_enough(naca0012_polar, monkeypatch):
+    """Many short runs in one process (a sweep): interpreted until their time together would exceed loading the
+    compiled loop, then compiled."""
+    motion = _motion(cycles=4)
+    monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
+    monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
+    monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 3600.0)
+    first = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
+    assert first.metadata["engine"] == "python" and base._INTERPRETED_INSTEAD_OF_LOADING[0] > 0.0
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", base._INTERPRETED_INSTEAD_OF_LOADING[0])
+    assert simulate("beddoes-leishman", naca0012_polar, motion, engine="auto").metadata["engine"] == "numba"
+
+
 def test_cli_records_the_engine_and_is_quiet_about_a_quicker_interpreted_run(tmp_path, monkeypatch):
     import json
 
+    monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
     monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
     r = CliRunner().invoke(main, ["run", "--no-plot", "--out", str(tmp_path / "o")])

@@ -86,6 +86,11 @@ AUTO_INTERPRETED_STEPS = 10_000
 #: step; ``Model.run(engine="auto")`` interprets a short run while its interpreted steps take less than this.
 AUTO_LOAD_SECONDS = 0.25
 
+#: Seconds this process has spent in runs that ``engine="auto"`` interpreted instead of loading their compiled loop
+#: (one number, in a list so that runs add to it), counted against :data:`AUTO_LOAD_SECONDS` as well: a process
+#: that runs many short runs (a sweep, a script) loads the compiled loop once instead of interpreting every run.
+_INTERPRETED_INSTEAD_OF_LOADING = [0.0]
+
 #: Speed below which the non-dimensional rates are formed with this floor [m/s] (U -> 0 guard).
 SPEED_FLOOR = 0.01
 
@@ -591,8 +596,10 @@ class Model:
         * a shorter run whose compiled loop is not built yet (not in numba's disk cache: a fresh install, or the
           model's code changed) runs interpreted, nothing compiled;
         * a shorter run whose compiled loop is on disk but not loaded starts interpreted, and goes on compiled
-          from the first chunk after which its remaining interpreted steps would take longer than loading the
-          compiled loop (:data:`AUTO_LOAD_SECONDS`).
+          from the first chunk after which its remaining interpreted steps, with the time this process has already
+          spent interpreting such runs, would take longer than loading the compiled loop
+          (:data:`AUTO_LOAD_SECONDS`): a single short run stays interpreted, a process that runs many loads the
+          compiled loop once.
 
         ``ModelRun.engine`` says which ran (``"python+numba"`` for a run that went on compiled).
         ``progress`` is an optional callable ``progress(done, total)``.
@@ -632,10 +639,14 @@ class Model:
                 done = stop
                 if progress is not None:
                     progress(stop, n)
-                if switch and (time.perf_counter() - started) * (n - done) / done > AUTO_LOAD_SECONDS:
+                projected = (time.perf_counter() - started) * n / done  # the whole run interpreted
+                if switch and done < n and _INTERPRETED_INSTEAD_OF_LOADING[0] + projected > AUTO_LOAD_SECONDS:
                     loop, chunk, ran, switch, reason = cls.run_loop, self.CHUNK, "python+numba", False, ""
         except KeyboardInterrupt:
             return ModelRun(y=y[:done], columns=self.output_columns, interrupted=True, engine=ran, reason=reason)
+        finally:
+            if switch:  # interpreted to the end instead of loading the compiled loop
+                _INTERPRETED_INSTEAD_OF_LOADING[0] += time.perf_counter() - started
         return ModelRun(y=y, columns=self.output_columns, engine=ran, reason=reason)
 
     def _auto_engine(self, kp, x, u, y) -> tuple[str, str]:
@@ -649,7 +660,11 @@ class Model:
         if is_loaded(cls.init, args[0]) and is_loaded(cls.run_loop, args[1]):
             return "numba", ""
         ready = is_compiled(cls.init, args[0]) and is_compiled(cls.run_loop, args[1])
-        return "interpreted", "loading" if ready else "building"
+        if not ready:
+            return "interpreted", "building"
+        if _INTERPRETED_INSTEAD_OF_LOADING[0] >= AUTO_LOAD_SECONDS:  # this process has interpreted enough
+            return "numba", ""
+        return "interpreted", "loading"
 
     @classmethod
     def info(cls) -> dict:
