@@ -168,3 +168,23 @@ def test_the_cycle_finder_finds_cycles_and_type_checking_imports_do_not_count(tm
     f.write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from dynstall import simulate\n"
                  "else:\n    import dynstall.polar\nfrom dynstall import motion, _LAZY\n")  # fmt: skip
     assert _imports("dynstall.x", f, module_level=True) == {"dynstall.polar", "dynstall.motion", "dynstall"}
+
+
+def test_the_registry_imports_a_model_when_it_is_asked_for():
+    """A run of one model imports that model's module only (the table names each model's module); the full
+    tuple imports them all, each class under its own registry name."""
+    import json
+    import subprocess
+    import sys
+
+    code = (
+        "import json, sys; from dynstall.registry import get_model; get_model('beddoes-leishman'); "
+        "print(json.dumps([m for m in sys.modules if m.startswith('dynstall.models.')]))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    loaded = {m.rsplit(".", 1)[1] for m in json.loads(out)}
+    assert "beddoes_leishman" in loaded and not loaded & {"hgm", "onera", "snel", "iag", "ericsson"}
+    from dynstall import registry
+
+    assert [cls.name for cls in registry.MODELS] == [name for name, _, _ in registry.ENTRIES]
+    assert registry.REGISTRY["hgm-vortex"].__name__ == "HGMVortex"

@@ -2,57 +2,64 @@
 
 from __future__ import annotations
 
+import importlib
+
 from .errors import ModelNotFoundError, SimulationError, unknown_name_message
-from .models.ateflap import ATEFlap
 from .models.base import Model
-from .models.beddoes_leishman import BeddoesLeishman
-from .models.bielawa import Bielawa
-from .models.boeing_vertol import BoeingVertol
-from .models.ericsson import Ericsson
-from .models.gangwani import Gangwani
-from .models.goman_khrabrov import GomanKhrabrov
-from .models.hgm import HGM, HGMVortex
-from .models.iag import IAG
-from .models.johnson import Johnson
-from .models.larsen import Larsen
-from .models.leishman_crouse import LeishmanCrouse
-from .models.onera import Onera
-from .models.onera_bh import OneraBH
-from .models.onera_edlin import OneraEdlin
-from .models.openfast_bl import BLGonzalez, BLMinnemaPierce
-from .models.oye import Oye
-from .models.sheng import Sheng
-from .models.snel import Snel
 
-#: Registered model classes, in display order.
-MODELS: tuple[type[Model], ...] = (
-    BeddoesLeishman,
+#: Registered models, in display order: ``(registry name, module of dynstall.models, class)``.  A model's module is
+#: imported when the model is first asked for (a run of one model does not import the twenty others: about 0.1 s of
+#: the start of every ``dynstall run``); :data:`MODELS` and :data:`REGISTRY` import them all.  The names are the
+#: classes' own ``name`` (checked when the table is built).
+ENTRIES: tuple[tuple[str, str, str], ...] = (
+    ("beddoes-leishman", "beddoes_leishman", "BeddoesLeishman"),
     # state-space Leishman-Crouse
-    LeishmanCrouse,
+    ("leishman-crouse", "leishman_crouse", "LeishmanCrouse"),
     # rotorcraft models
-    Onera,
-    OneraEdlin,
-    OneraBH,
-    Johnson,
-    Bielawa,
-    Gangwani,
-    GomanKhrabrov,
-    Sheng,
-    Snel,
+    ("onera", "onera", "Onera"),
+    ("onera-edlin", "onera_edlin", "OneraEdlin"),
+    ("onera-bh", "onera_bh", "OneraBH"),
+    ("johnson", "johnson", "Johnson"),
+    ("bielawa", "bielawa", "Bielawa"),
+    ("gangwani", "gangwani", "Gangwani"),
+    ("goman-khrabrov", "goman_khrabrov", "GomanKhrabrov"),
+    ("sheng", "sheng", "Sheng"),
+    ("snel", "snel", "Snel"),
     # wind-energy models and OpenFAST variants
-    HGM,
-    HGMVortex,
-    ATEFlap,
-    Oye,
-    Larsen,
-    IAG,
-    BoeingVertol,
-    BLGonzalez,
-    BLMinnemaPierce,
-    Ericsson,
+    ("hgm", "hgm", "HGM"),
+    ("hgm-vortex", "hgm", "HGMVortex"),
+    ("ateflap", "ateflap", "ATEFlap"),
+    ("oye", "oye", "Oye"),
+    ("larsen", "larsen", "Larsen"),
+    ("iag", "iag", "IAG"),
+    ("boeing-vertol", "boeing_vertol", "BoeingVertol"),
+    ("bl-gonzalez", "openfast_bl", "BLGonzalez"),
+    ("bl-minnema-pierce", "openfast_bl", "BLMinnemaPierce"),
+    ("ericsson", "ericsson", "Ericsson"),
 )
+_WHERE = {name: (module, cls) for name, module, cls in ENTRIES}
+_LOADED: dict[str, type[Model]] = {}
 
-REGISTRY: dict[str, type[Model]] = {cls.name: cls for cls in MODELS}
+
+def _load(name: str) -> type[Model]:
+    """The class registered under ``name`` (a key of :data:`ENTRIES`), its module imported on first use."""
+    if name not in _LOADED:
+        module, attr = _WHERE[name]
+        cls = getattr(importlib.import_module(f"dynstall.models.{module}"), attr)
+        if cls.name != name:  # pragma: no cover - a wrong table entry
+            raise RuntimeError(f"registry entry {name!r} names {module}.{attr}, whose name is {cls.name!r}")
+        _LOADED[name] = cls
+    return _LOADED[name]
+
+
+def __getattr__(attr: str):
+    """``MODELS`` (the registered classes in display order) and ``REGISTRY`` (name: class), every model imported."""
+    if attr == "MODELS":
+        return tuple(_load(name) for name, _, _ in ENTRIES)
+    if attr == "REGISTRY":
+        return {name: _load(name) for name, _, _ in ENTRIES}
+    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")
+
 
 #: Other spellings accepted for registry names.
 ALIASES: dict[str, str] = {
@@ -74,19 +81,19 @@ def get_model(name: str | type[Model]) -> type[Model]:
         return name
     key = str(name).strip().lower()
     key = ALIASES.get(key, key)
-    if key not in REGISTRY:
-        raise ModelNotFoundError(unknown_name_message("model", str(name), list(REGISTRY)))
-    return REGISTRY[key]
+    if key not in _WHERE:
+        raise ModelNotFoundError(unknown_name_message("model", str(name), list(_WHERE)))
+    return _load(key)
 
 
 def model_names() -> list[str]:
     """Registered model names."""
-    return list(REGISTRY)
+    return list(_WHERE)
 
 
 def list_models() -> list[dict]:
     """Registry entries (name, title, family, kind, provenance, references) of every model."""
-    return [cls.info() for cls in MODELS]
+    return [_load(name).info() for name, _, _ in ENTRIES]
 
 
 def build_model(model, polar=None, *, parameters=None, parameter_set=None, mach: float | None = None) -> Model:
