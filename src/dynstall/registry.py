@@ -10,7 +10,7 @@ from .models.base import Model
 #: Registered models, in display order: ``(registry name, module of dynstall.models, class)``.  A model's module is
 #: imported when the model is first asked for (a run of one model does not import the twenty others: about 0.1 s of
 #: the start of every ``dynstall run``); :data:`MODELS` and :data:`REGISTRY` import them all.  The names are the
-#: classes' own ``name`` (checked when the table is built).
+#: classes' own ``name`` (checked when a class is loaded).
 ENTRIES: tuple[tuple[str, str, str], ...] = (
     ("beddoes-leishman", "beddoes_leishman", "BeddoesLeishman"),
     # state-space Leishman-Crouse

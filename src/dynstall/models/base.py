@@ -596,10 +596,10 @@ class Model:
         * a shorter run whose compiled loop is not built yet (not in numba's disk cache: a fresh install, or the
           model's code changed) runs interpreted, nothing compiled;
         * a shorter run whose compiled loop is on disk but not loaded starts interpreted, and goes on compiled
-          from the first chunk after which its remaining interpreted steps, with the time this process has already
-          spent interpreting such runs, would take longer than loading the compiled loop
-          (:data:`AUTO_LOAD_SECONDS`): a single short run stays interpreted, a process that runs many loads the
-          compiled loop once.
+          from the first chunk after which the run's interpreted time (projected from the steps done so far),
+          added to the time this process has already spent interpreting such runs, would exceed loading the
+          compiled loop (:data:`AUTO_LOAD_SECONDS`): a single short run stays interpreted, a process that runs
+          many loads the compiled loop once.
 
         ``ModelRun.engine`` says which ran (``"python+numba"`` for a run that went on compiled).
         ``progress`` is an optional callable ``progress(done, total)``.
