@@ -467,9 +467,11 @@ def typical_loads(data, t, n, u, y):
 
 def _coupled_loop(cls, advance, loads, engine: str, args: tuple):
     """The staggered coupled loop of model class ``cls`` with a structure's ``advance`` and ``loads``
-    (:func:`dynstall.kernels.codegen.coupled_function`) and the engine that runs it: ``"auto"`` is resolved as
-    :meth:`dynstall.models.base.Model.run` resolves it, the compiled loop unless it is not compiled yet (for the
-    arguments ``args``) and the run (time grid ``args[4]``) has at most ``AUTO_INTERPRETED_STEPS`` steps."""
+    (:func:`dynstall.kernels.codegen.coupled_function`) and the engine that runs it: ``"auto"`` is the compiled
+    loop unless it is not compiled yet (for the arguments ``args``) and the run (time grid ``args[4]``) has at most
+    ``AUTO_INTERPRETED_STEPS`` steps, as :meth:`dynstall.models.base.Model.run` resolves a loop not built yet.  The
+    coupled loop is one call, so a built loop is always loaded (it cannot go on compiled part-way as
+    ``Model.run`` does)."""
     from .kernels.codegen import coupled_function, coupled_module
     from .models.base import AUTO_INTERPRETED_STEPS
     from .numerics import is_compiled

@@ -365,12 +365,10 @@ def is_compiled(fn, args) -> bool:
     True when nothing is compiled (``DYNSTALL_NO_JIT``) and when numba's cache cannot be inspected (another numba
     layout): the caller then compiles as it would have.
     """
-    if NO_JIT or not hasattr(fn, "py_func"):
+    if is_loaded(fn, args):
         return True
     try:
         sig = tuple(fn.typeof_pyval(a) for a in args)
-        if sig in fn.overloads:
-            return True
         cache = fn._cache
         if not getattr(cache, "_enabled", False):
             return False

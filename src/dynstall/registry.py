@@ -53,12 +53,16 @@ def _load(name: str) -> type[Model]:
 
 
 def __getattr__(attr: str):
-    """``MODELS`` (the registered classes in display order) and ``REGISTRY`` (name: class), every model imported."""
+    """``MODELS`` (the registered classes in display order) and ``REGISTRY`` (name: class), every model imported
+    on first access (then kept as module attributes)."""
     if attr == "MODELS":
-        return tuple(_load(name) for name, _, _ in ENTRIES)
-    if attr == "REGISTRY":
-        return {name: _load(name) for name, _, _ in ENTRIES}
-    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")
+        value = tuple(_load(name) for name, _, _ in ENTRIES)
+    elif attr == "REGISTRY":
+        value = {name: _load(name) for name, _, _ in ENTRIES}
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")
+    globals()[attr] = value
+    return value
 
 
 #: Other spellings accepted for registry names.

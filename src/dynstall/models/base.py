@@ -639,9 +639,10 @@ class Model:
                 done = stop
                 if progress is not None:
                     progress(stop, n)
-                projected = (time.perf_counter() - started) * n / done  # the whole run interpreted
-                if switch and done < n and _INTERPRETED_INSTEAD_OF_LOADING[0] + projected > AUTO_LOAD_SECONDS:
-                    loop, chunk, ran, switch, reason = cls.run_loop, self.CHUNK, "python+numba", False, ""
+                if switch and done < n:
+                    projected = (time.perf_counter() - started) * n / done  # the whole run interpreted
+                    if _INTERPRETED_INSTEAD_OF_LOADING[0] + projected > AUTO_LOAD_SECONDS:
+                        loop, chunk, ran, switch, reason = cls.run_loop, self.CHUNK, "python+numba", False, ""
         except KeyboardInterrupt:
             return ModelRun(y=y[:done], columns=self.output_columns, interrupted=True, engine=ran, reason=reason)
         finally:
