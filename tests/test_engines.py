@@ -109,6 +109,7 @@ def test_auto_engine_interprets_short_runs_quicker_than_loading_the_compiled_loo
     monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
     monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 3600.0)  # loading always slower (not the machine's load)
     quick = simulate("beddoes-leishman", naca0012_polar, motion, engine="auto")
     assert (quick.metadata["engine"], quick.metadata["engine_reason"]) == ("python", "loading")
     monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
@@ -142,6 +143,7 @@ def test_cli_records_the_engine_and_is_quiet_about_a_quicker_interpreted_run(tmp
     monkeypatch.setattr(base, "_INTERPRETED_INSTEAD_OF_LOADING", [0.0])
     monkeypatch.setattr(base, "is_loaded", lambda fn, args: False)
     monkeypatch.setattr(base, "is_compiled", lambda fn, args: True)
+    monkeypatch.setattr(base, "AUTO_LOAD_SECONDS", 3600.0)
     r = CliRunner().invoke(main, ["run", "--no-plot", "--out", str(tmp_path / "o")])
     assert r.exit_code == 0, r.output
     assert "interpreted" not in r.output
