@@ -2,12 +2,14 @@
 
 * Static-table look-up over a polar family (``[n_mach, n_alpha]`` tables on ``family.alpha_grid``), wrapped
   to [-pi, pi) when the tables span the full circle.
-* Per-Mach arrays of scheduled parameters.
+* Per-Mach arrays of scheduled parameters, and the kernel fields of the static tables (:data:`STATIC_TABLE_FIELDS`,
+  :func:`static_table_values`) that the models reading them at shifted angles share.
 * The Beddoes attached-flow front end (compressible indicial circulatory lag of ``alpha_3/4``, impulsive
   normal force and the attached pitching moment), Leishman & Beddoes (1989) / Leishman (1988) as collected in
   ``docs/theory/beddoes_leishman.md``.  The Johnson, Gangwani-type and Sheng models use it.  It is the stage
   the Leishman–Beddoes step calls too (:func:`dynstall.attached.indicial_attached`), with the same choices
   (0.75 factor on K_alpha and K_q, plus sign of the impulsive pitch-rate normal force, ``K_qM`` not squared).
+* The step prologue of those models (:func:`step_inputs`: speed floor, ``ds = 2 V dt / c``, Mach weight).
 * The RK4 step with inputs linear over the step (:func:`rk4_input_step`, on the one compiled RK4,
   :func:`dynstall.numerics.rk4_step`) of the models whose states follow one right-hand side.
 """
@@ -20,8 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..attached import indicial_attached
-from ..numerics import interp2, jit, jit_inline, rk4_step, wrap_pi
-from .base import U_ALPHA, U_DT, Parameters, param
+from ..errors import PolarError
+from ..numerics import interp2, jit, jit_inline, jit_llvm_inline, mach_weight, rk4_step, wrap_pi
+from .base import SPEED_FLOOR, U_ALPHA, U_DT, U_SPEED, Parameters, param
 
 DEG = math.pi / 180.0
 
@@ -38,6 +41,46 @@ def static_tables(family) -> dict:
         out[col] = np.ascontiguousarray(family.table(col), dtype=float)
     out["f_st"] = np.ascontiguousarray(family.table(lambda p: p.f_st), dtype=float)
     return out
+
+
+#: The leading kernel fields of a model that reads the static tables of its polar family (``before=`` of
+#: :func:`~dynstall.models.base.kernel_tuple`): the Mach grid, the chord, the common angle grid [rad], the
+#: ``C_L, C_D, C_M`` tables and the Kirchhoff separation point of ``C_N`` (``[n_mach, n_alpha]``) and ``C_D0`` per
+#: Mach; :func:`static_table_values` gives their values.
+STATIC_TABLE_FIELDS = (
+    ("mach_grid", np.ndarray),
+    ("chord", float),
+    ("alpha_grid", np.ndarray),
+    ("cl_tab", np.ndarray),
+    ("cd_tab", np.ndarray),
+    ("cm_tab", np.ndarray),
+    ("f_tab", np.ndarray),
+    ("cd0", np.ndarray),
+)
+
+
+def static_table_values(model, why: str = "") -> dict:
+    """The :data:`STATIC_TABLE_FIELDS` of ``model`` (a :class:`~dynstall.models.base.Model`), chord 1 (each run
+    sets its own).
+
+    Raises
+    ------
+    PolarError
+        Without a polar; ``why`` (what the model reads the tables for) is added to the message.
+    """
+    if model.family is None:
+        raise PolarError(f"{model.name} needs a static polar" + (f" ({why})" if why else ""))
+    tabs = static_tables(model.family)
+    return dict(
+        mach_grid=model.mach_grid,
+        chord=1.0,
+        alpha_grid=tabs["alpha_grid"],
+        cl_tab=tabs["cl"],
+        cd_tab=tabs["cd"],
+        cm_tab=tabs["cm"],
+        f_tab=tabs["f_st"],
+        cd0=np.array([p.cd0 for p in model.family.polars], dtype=float),
+    )
 
 
 def per_mach(schedule, name: str, scale: float = 1.0) -> np.ndarray:
@@ -86,19 +129,25 @@ def project(cl, cd, cd0, alpha, y, i_cn, i_cc, i_cl, i_cd):
 # ----------------------------------------------------------------------------- Beddoes attached flow
 @dataclass(frozen=True, kw_only=True)
 class IndicialParameters(Parameters):
-    """Beddoes indicial constants for the Beddoes front end (NACA 0012 defaults, Leishman & Beddoes 1989)."""
+    """Beddoes indicial constants for the Beddoes front end (NACA 0012 defaults, Leishman & Beddoes 1989).
 
-    a1: float = param(0.3, "-", "circulatory indicial amplitude A1", lo=0.0, hi=1.0)
-    a2: float = param(0.7, "-", "circulatory indicial amplitude A2", lo=0.0, hi=1.0)
-    b1: float = param(0.14, "-", "circulatory indicial exponent b1", lo=0.0, lo_open=True, hi=10.0)
-    b2: float = param(0.53, "-", "circulatory indicial exponent b2", lo=0.0, lo_open=True, hi=10.0)
-    a3: float = param(1.5, "-", "impulsive moment amplitude A3", lo=-10.0, hi=10.0)
-    a4: float = param(-0.5, "-", "impulsive moment amplitude A4", lo=-10.0, hi=10.0)
-    b3: float = param(0.25, "-", "impulsive moment exponent b3", lo=0.0, lo_open=True, hi=10.0)
-    b4: float = param(0.1, "-", "impulsive moment exponent b4", lo=0.0, lo_open=True, hi=10.0)
-    a5: float = param(1.0, "-", "pitch-rate moment amplitude A5", lo=0.0, hi=10.0)
-    b5: float = param(0.5, "-", "pitch-rate moment exponent b5 (0.5 LB/LN90)", lo=0.0, lo_open=True, hi=10.0)
-    k_factor: float = param(0.75, "-", "factor on K_alpha and K_q (0.75 LB89/LN90)", lo=0.0, lo_open=True, hi=2.0)
+    Each is a scalar field of the kernel tuple of a model whose parameters derive from this class
+    (``param(kernel="scalar")``, :func:`~dynstall.models.base.kernel_values`), as :func:`beddoes_attached` reads it.
+    """
+
+    a1: float = param(0.3, "-", "circulatory indicial amplitude A1", lo=0.0, hi=1.0, kernel="scalar")
+    a2: float = param(0.7, "-", "circulatory indicial amplitude A2", lo=0.0, hi=1.0, kernel="scalar")
+    b1: float = param(0.14, "-", "circulatory indicial exponent b1", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    b2: float = param(0.53, "-", "circulatory indicial exponent b2", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    a3: float = param(1.5, "-", "impulsive moment amplitude A3", lo=-10.0, hi=10.0, kernel="scalar")
+    a4: float = param(-0.5, "-", "impulsive moment amplitude A4", lo=-10.0, hi=10.0, kernel="scalar")
+    b3: float = param(0.25, "-", "impulsive moment exponent b3", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    b4: float = param(0.1, "-", "impulsive moment exponent b4", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    a5: float = param(1.0, "-", "pitch-rate moment amplitude A5", lo=0.0, hi=10.0, kernel="scalar")
+    b5: float = param(0.5, "-", "pitch-rate moment exponent b5 (0.5 LB/LN90)", lo=0.0, lo_open=True, hi=10.0,
+                      kernel="scalar")  # fmt: skip
+    k_factor: float = param(0.75, "-", "factor on K_alpha and K_q (0.75 LB89/LN90)", lo=0.0, lo_open=True, hi=2.0,
+                            kernel="scalar")  # fmt: skip
 
 
 INDICIAL = ("a1", "a2", "b1", "b2", "a3", "a4", "b3", "b4", "a5", "b5", "k_factor")
@@ -107,6 +156,24 @@ INDICIAL = ("a1", "a2", "b1", "b2", "a3", "a4", "b3", "b4", "a5", "b5", "k_facto
 def indicial_values(p) -> dict:
     """The indicial constants of a parameter object, as kernel-tuple fields."""
     return {k: float(getattr(p, k)) for k in INDICIAL}
+
+
+@jit_llvm_inline
+def step_inputs(u, chord, mach_grid, mach):
+    """The prologue of a step on input row ``u`` at Mach number ``mach`` (the model's own cap applied):
+    ``(v, dt, first, c_over_v, ds, im, wm)``.
+
+    ``v = max(U, SPEED_FLOOR)`` [m/s], ``dt`` [s], ``first`` (``dt <= 0``: the steady state), ``c_over_v = c / v``
+    [s], the semichords travelled ``ds = 2 v dt / c`` and the Mach weight ``(im, wm)`` on ``mach_grid``
+    (:func:`dynstall.numerics.mach_weight`).  Inlined by LLVM; it takes the chord and the grid rather than the
+    kernel tuple, so it is compiled once for every model.
+    """
+    v = max(u[U_SPEED], SPEED_FLOOR)
+    dt = u[U_DT]
+    c_over_v = chord / v
+    ds = 2.0 * dt / c_over_v
+    im, wm = mach_weight(mach_grid, mach)
+    return v, dt, dt <= 0.0, c_over_v, ds, im, wm
 
 
 #: Offsets of the attached-flow entries within a model's state vector (starting at the ``o`` passed in).
