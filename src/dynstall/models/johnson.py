@@ -39,32 +39,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import PolarError
-from ..numerics import clip, jit, lerp, mach_weight, wrap_pi
+from ..numerics import clip, jit, lerp, wrap_pi
 from ._rotorcraft import (
     N_ATTACHED,
+    STATIC_TABLE_FIELDS,
     IndicialParameters,
     beddoes_attached,
     cm_slope,
-    indicial_values,
-    per_mach,
     project,
-    static_tables,
+    static_table_values,
+    step_inputs,
     table_at,
 )
 from .base import (
-    SPEED_FLOOR,
     U_ALPHA,
     U_ALPHA_DOT,
-    U_DT,
     U_MACH,
     U_Q,
     U_Q_DOT,
-    U_SPEED,
     Y_CC,
     Y_CD,
     Y_CL,
@@ -72,6 +67,8 @@ from .base import (
     Y_CN,
     Y_F,
     Model,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -100,58 +97,39 @@ class JohnsonParameters(IndicialParameters):
     ``Delta alpha_re = 2 deg``.
     """
 
-    cl_alpha: float = param(2.0 * math.pi, "1/rad", "lift slope of the linear extension C_Llin", lo=0.0)
-    cm_alpha: float = param(0.0, "1/rad", "moment slope of the linear extension C_Mlin", lo=-5.0, hi=5.0)
-    alpha_ss_deg: float = param(13.0, "deg", "static stall angle, positive side (angle of max C_L)", lo=0.5, hi=40.0)
+    cl_alpha: float = param(2.0 * math.pi, "1/rad", "lift slope of the linear extension C_Llin", lo=0.0,
+                            kernel="per_mach")  # fmt: skip
+    cm_alpha: float = param(0.0, "1/rad", "moment slope of the linear extension C_Mlin", lo=-5.0, hi=5.0,
+                            kernel="per_mach")  # fmt: skip
+    alpha_ss_deg: float = param(13.0, "deg", "static stall angle, positive side (angle of max C_L)", lo=0.5, hi=40.0,
+                                kernel="per_mach", kernel_name="alpha_ss")  # fmt: skip
     alpha_ss_neg_deg: float = param(-13.0, "deg", "static stall angle, negative side (angle of min C_L)", lo=-40.0,
-                                    hi=-0.5)  # fmt: skip
+                                    hi=-0.5, kernel="per_mach", kernel_name="alpha_ss_neg")  # fmt: skip
     tau_l: float = param(FIT["tau_l"], "-", "lift stall delay tau_L: alpha_d,L = alpha - tau_L A", lo=0.0, hi=50.0)
     tau_d: float = param(FIT["tau_d"], "-", "drag stall delay tau_D", lo=0.0, hi=50.0)
     tau_m: float = param(FIT["tau_m"], "-", "moment stall delay tau_M", lo=0.0, hi=50.0)
-    dalpha_max_deg: float = param(8.0, "deg", "limit on |tau_X A|", lo=0.0, hi=30.0)
+    dalpha_max_deg: float = param(8.0, "deg", "limit on |tau_X A|", lo=0.0, hi=30.0, kernel="scalar",
+                                  kernel_name="dalpha_max")  # fmt: skip
     dalpha_ds_deg: float = param(FIT["dalpha_ds_deg"], "deg", "dynamic stall angle alpha_ds = alpha_ss + this",
-                                 lo=-10.0, hi=20.0)  # fmt: skip
-    dalpha_re_deg: float = param(2.0, "deg", "re-arm below alpha_ds - dalpha_re", lo=0.0, hi=20.0)
-    dcl_max: float = param(FIT["dcl_max"], "-", "vortex lift pulse amplitude Delta C_Lmax", lo=-5.0, hi=5.0)
-    s_l: float = param(FIT["s_l"], "semichords", "vortex lift pulse duration S_L", lo=0.1, hi=100.0)
-    dcm_min: float = param(FIT["dcm_min"], "-", "vortex moment pulse amplitude Delta C_Mmin", lo=-5.0, hi=5.0)
-    s_m: float = param(FIT["s_m"], "semichords", "delay of the moment pulse s_M", lo=0.0, hi=100.0)
-    s_m_width: float = param(FIT["s_m_width"], "semichords", "moment pulse duration S_M", lo=0.1, hi=100.0)
+                                 lo=-10.0, hi=20.0, kernel="scalar", kernel_name="dalpha_ds")  # fmt: skip
+    dalpha_re_deg: float = param(2.0, "deg", "re-arm below alpha_ds - dalpha_re", lo=0.0, hi=20.0, kernel="scalar",
+                                 kernel_name="dalpha_re")  # fmt: skip
+    dcl_max: float = param(FIT["dcl_max"], "-", "vortex lift pulse amplitude Delta C_Lmax", lo=-5.0, hi=5.0,
+                           kernel="scalar")  # fmt: skip
+    s_l: float = param(FIT["s_l"], "semichords", "vortex lift pulse duration S_L", lo=0.1, hi=100.0, kernel="scalar")
+    dcm_min: float = param(FIT["dcm_min"], "-", "vortex moment pulse amplitude Delta C_Mmin", lo=-5.0, hi=5.0,
+                           kernel="scalar")  # fmt: skip
+    s_m: float = param(FIT["s_m"], "semichords", "delay of the moment pulse s_M", lo=0.0, hi=100.0, kernel="scalar")
+    s_m_width: float = param(FIT["s_m_width"], "semichords", "moment pulse duration S_M", lo=0.1, hi=100.0,
+                             kernel="scalar")  # fmt: skip
 
 
-class JohnsonKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    cd0: np.ndarray
-    cl_alpha: np.ndarray
-    cm_alpha: np.ndarray
-    alpha_ss: np.ndarray
-    alpha_ss_neg: np.ndarray
-    tau: np.ndarray
-    dalpha_max: float
-    dalpha_ds: float
-    dalpha_re: float
-    dcl_max: float
-    s_l: float
-    dcm_min: float
-    s_m: float
-    s_m_width: float
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    a3: float
-    a4: float
-    b3: float
-    b4: float
-    a5: float
-    b5: float
-    k_factor: float
+#: The packed parameters: the static tables (:data:`~dynstall.models._rotorcraft.STATIC_TABLE_FIELDS`), the fields
+#: declared with the parameters (``param(kernel=...)``: the indicial constants, the per-Mach slopes and stall angles
+#: in radians, the pulse constants) and the delays ``tau = (tau_L, tau_D, tau_M)`` of Eq. (5.1).
+JohnsonKernel = kernel_tuple(
+    "JohnsonKernel", JohnsonParameters, __name__, before=STATIC_TABLE_FIELDS, after=(("tau", np.ndarray),)
+)
 
 
 S_CLOCK = N_ATTACHED  # vortex clock s [semichords], < 0 when idle
@@ -175,13 +153,8 @@ def johnson_step(kp, x, u, y):
     """One step of the Johnson-type model (delayed angles, static tables, attached front end, vortex pulses)."""
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
-    v = max(u[U_SPEED], SPEED_FLOOR)
     mach = u[U_MACH]
-    dt = u[U_DT]
-    first = dt <= 0.0
-    c_over_v = kp.chord / v
-    ds = 2.0 * dt / c_over_v
-    im, wm = mach_weight(kp.mach_grid, mach)
+    v, _dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(
         kp, x, 0, alpha, adot, u[U_Q], u[U_Q_DOT], mach, ds, c_over_v, first, cl_alpha
@@ -274,33 +247,10 @@ class Johnson(Model):
 
     def pack(self) -> JohnsonKernel:
         p = self.parameters
-        if self.family is None:
-            raise PolarError(f"{self.name} needs a static polar (its stalled loads come from the static tables)")
-        sched = self.schedule()
-        tabs = static_tables(self.family)
         return JohnsonKernel(
-            mach_grid=self.mach_grid,
-            chord=1.0,
-            alpha_grid=tabs["alpha_grid"],
-            cl_tab=tabs["cl"],
-            cd_tab=tabs["cd"],
-            cm_tab=tabs["cm"],
-            f_tab=tabs["f_st"],
-            cd0=np.array([pol.cd0 for pol in self.family.polars], dtype=float),
-            cl_alpha=per_mach(sched, "cl_alpha"),
-            cm_alpha=per_mach(sched, "cm_alpha"),
-            alpha_ss=per_mach(sched, "alpha_ss_deg", DEG),
-            alpha_ss_neg=per_mach(sched, "alpha_ss_neg_deg", DEG),
+            **static_table_values(self, "its stalled loads come from the static tables"),
+            **kernel_values(p, self.schedule()),  # every parameter declared with param(kernel=...)
             tau=np.array([p.tau_l, p.tau_d, p.tau_m]),
-            dalpha_max=p.dalpha_max_deg * DEG,
-            dalpha_ds=p.dalpha_ds_deg * DEG,
-            dalpha_re=p.dalpha_re_deg * DEG,
-            dcl_max=p.dcl_max,
-            s_l=p.s_l,
-            dcm_min=p.dcm_min,
-            s_m=p.s_m,
-            s_m_width=p.s_m_width,
-            **indicial_values(p),
         )
 
     def max_step(self) -> float:
