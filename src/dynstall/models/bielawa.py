@@ -48,13 +48,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import PolarError
-from ..numerics import jit, lerp, mach_weight
-from ._rotorcraft import cm_slope, per_mach, project, static_tables, table_at
+from ..numerics import jit, jit_llvm_inline, lerp, mach_weight
+from ._rotorcraft import STATIC_TABLE_FIELDS, cm_slope, project, static_table_values, table_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -70,6 +68,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -143,46 +143,47 @@ def stall_angle(kp, mach, im, wm):
 
 
 @dataclass(frozen=True, kw_only=True)
-class BielawaParameters(Parameters):
-    """Parameters of Bielawa's method (the synthesized coefficients themselves are fixed)."""
+class SynthesizedParameters(Parameters):
+    """The parameters of Bielawa's synthesized increments that the Bielawa and Gangwani-type models share: the
+    slopes and stall angle of the tables (per Mach) and the choices of ``docs/theory/bielawa.md``."""
 
-    cl_alpha: float = param(2.0 * math.pi, "1/rad", "linear-range lift slope C_Lalpha of the tables", lo=0.0)
-    cm_alpha: float = param(0.0, "1/rad", "linear-range moment slope C_Malpha of the tables", lo=-5.0, hi=5.0)
-    alpha_ss_deg: float = param(13.0, "deg", "static stall angle of the polar (used with stall_angle='polar')",
-                                lo=1.0, hi=40.0)  # fmt: skip
+    cl_alpha: float = param(2.0 * math.pi, "1/rad", "linear-range lift slope C_Lalpha of the tables", lo=0.0,
+                            kernel="per_mach")  # fmt: skip
+    cm_alpha: float = param(0.0, "1/rad", "linear-range moment slope C_Malpha of the tables", lo=-5.0, hi=5.0,
+                            kernel="per_mach")  # fmt: skip
+    alpha_ss_deg: float = param(13.0, "deg", "static stall angle (of the static C_L max; sigma's with "
+                                "stall_angle='polar')", lo=1.0, hi=40.0, kernel="per_mach",
+                                kernel_name="alpha_ss")  # fmt: skip
     alpha_s0_deg: float = param(
-        ALPHA_S0 / DEG, "deg", "Bielawa's M = 0 stall angle (stall angle alpha_s0 (1 - M))", lo=1.0, hi=40.0
-    )
+        ALPHA_S0 / DEG, "deg", "Bielawa's M = 0 stall angle (stall angle alpha_s0 (1 - M))", lo=1.0, hi=40.0,
+        kernel="scalar", kernel_name="alpha_s0",
+    )  # fmt: skip
     stall_angle: str = param(
         "bielawa",
         doc="stall angle in sigma = |alpha|/alpha_s: 'bielawa' (alpha_s0 (1 - M), symmetric NACA 0012-like "
         "airfoil) or 'polar' (the static stall angle of the polar at each Mach)",
         choices=("bielawa", "polar"),
+        kernel="enum",
+        kernel_name="stall_law",
+        kernel_values={"bielawa": 0, "polar": 1},
     )
     abs_b: bool = param(
-        True, doc="sigma_max with |B| (C code) rather than the signed B (Fortran)", choices=(True, False)
-    )
+        True, doc="sigma_max with |B| (C code) rather than the signed B (Fortran)", choices=(True, False),
+        kernel="enum",
+    )  # fmt: skip
     symmetric: bool = param(
-        True, doc="symmetrize the increments by sign(alpha) (MBDyn's choice)", choices=(True, False)
+        True, doc="symmetrize the increments by sign(alpha) (MBDyn's choice)", choices=(True, False), kernel="enum"
     )
 
 
-class BielawaKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    cd0: np.ndarray
-    cl_alpha: np.ndarray
-    cm_alpha: np.ndarray
-    alpha_ss: np.ndarray
-    alpha_s0: float
-    stall_law: int
-    abs_b: int
-    symmetric: int
+@dataclass(frozen=True, kw_only=True)
+class BielawaParameters(SynthesizedParameters):
+    """Parameters of Bielawa's method (the synthesized coefficients themselves are fixed)."""
+
+
+#: The packed parameters: the static tables (:data:`~dynstall.models._rotorcraft.STATIC_TABLE_FIELDS`) and the
+#: fields declared with the parameters (``param(kernel=...)``).
+BielawaKernel = kernel_tuple("BielawaKernel", BielawaParameters, __name__, before=STATIC_TABLE_FIELDS)
 
 
 # state: previous alpha_dot, alpha_ddot estimate
@@ -218,51 +219,27 @@ def bielawa_loads(kp, alpha, a_rate, b_acc, mach, y):
     y[Y_DCM] = dcm
 
 
+@jit_llvm_inline
+def rate_terms(x, s_adot, s_addot, adot, dt, chord, v):
+    """Bielawa's non-dimensional rates ``(A, B) = (c alpha_dot/(2V), c^2 alpha_ddot/(4V^2))``, ``alpha_ddot`` the
+    backward difference of ``alpha_dot`` over the step (0 at the first row, ``dt <= 0``); the previous
+    ``alpha_dot`` and the estimate are kept at ``x[s_adot]``, ``x[s_addot]``."""
+    if dt > 0.0:
+        x[s_addot] = (adot - x[s_adot]) / dt
+    else:
+        x[s_addot] = 0.0
+    x[s_adot] = adot
+    return chord * adot / (2.0 * v), chord * chord * x[s_addot] / (4.0 * v * v)
+
+
 @jit
 def bielawa_step(kp, x, u, y):
-    """One step: ``alpha_ddot`` by backward difference of ``alpha_dot``, then the loads (no other state)."""
-    adot = u[U_ALPHA_DOT]
-    dt = u[U_DT]
+    """One step: ``alpha_ddot`` by backward difference of ``alpha_dot``, then the loads (no other state).
+
+    The steady state is the generated default (one step with ``dt = 0``: no acceleration history)."""
     v = max(u[U_SPEED], SPEED_FLOOR)
-    if dt > 0.0:
-        x[S_ADDOT] = (adot - x[S_ADOT]) / dt
-    else:
-        x[S_ADDOT] = 0.0
-    x[S_ADOT] = adot
-    a_rate = kp.chord * adot / (2.0 * v)
-    b_acc = kp.chord * kp.chord * x[S_ADDOT] / (4.0 * v * v)
+    a_rate, b_acc = rate_terms(x, S_ADOT, S_ADDOT, u[U_ALPHA_DOT], u[U_DT], kp.chord, v)
     bielawa_loads(kp, u[U_ALPHA], a_rate, b_acc, u[U_MACH], y)
-
-
-@jit
-def bielawa_init(kp, x, u, y):
-    """Start: no acceleration history (``alpha_ddot = 0``)."""
-    x[S_ADOT] = u[U_ALPHA_DOT]
-    x[S_ADDOT] = 0.0
-    row = u.copy()
-    row[U_DT] = 0.0
-    bielawa_step(kp, x, row, y)
-
-
-def pack_tables(model) -> dict:
-    """Kernel table fields of a synthesized-data model (tables, ``C_D0`` and slopes per Mach)."""
-    if model.family is None:
-        raise PolarError(f"{model.name} needs a static polar (it reads the static tables at shifted angles)")
-    sched = model.schedule()
-    tabs = static_tables(model.family)
-    return dict(
-        mach_grid=model.mach_grid,
-        chord=1.0,
-        alpha_grid=tabs["alpha_grid"],
-        cl_tab=tabs["cl"],
-        cd_tab=tabs["cd"],
-        cm_tab=tabs["cm"],
-        f_tab=tabs["f_st"],
-        cd0=np.array([p.cd0 for p in model.family.polars], dtype=float),
-        cl_alpha=per_mach(sched, "cl_alpha"),
-        cm_alpha=per_mach(sched, "cm_alpha"),
-        alpha_ss=per_mach(sched, "alpha_ss_deg", DEG),
-    )
 
 
 def polar_quantities(polar) -> dict:
@@ -290,7 +267,6 @@ class Bielawa(Model):
     n_states = N_STATES
     diagnostic_names = DIAGNOSTICS
     schedule_fields = ("cl_alpha", "cm_alpha", "alpha_ss_deg")
-    init = staticmethod(bielawa_init)
     step = staticmethod(bielawa_step)
 
     @classmethod
@@ -300,13 +276,9 @@ class Bielawa(Model):
         return cls.Parameters().replace(**polar_quantities(polar))
 
     def pack(self) -> BielawaKernel:
-        p = self.parameters
         return BielawaKernel(
-            **pack_tables(self),
-            alpha_s0=p.alpha_s0_deg * DEG,
-            stall_law=0 if p.stall_angle == "bielawa" else 1,
-            abs_b=1 if p.abs_b else 0,
-            symmetric=1 if p.symmetric else 0,
+            **static_table_values(self, "it reads the static tables at shifted angles"),
+            **kernel_values(self.parameters, self.schedule()),  # every parameter declared with param(kernel=...)
         )
 
     def max_step(self) -> float:

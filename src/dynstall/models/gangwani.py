@@ -41,21 +41,26 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from ..numerics import jit, lerp, mach_weight, wrap_pi
-from ._rotorcraft import N_ATTACHED, IndicialParameters, beddoes_attached, indicial_values, project, table_at
+from ..numerics import jit, lerp, wrap_pi
+from ._rotorcraft import (
+    N_ATTACHED,
+    STATIC_TABLE_FIELDS,
+    IndicialParameters,
+    beddoes_attached,
+    project,
+    static_table_values,
+    step_inputs,
+    table_at,
+)
 from .base import (
-    SPEED_FLOOR,
     U_ALPHA,
     U_ALPHA_DOT,
-    U_DT,
     U_MACH,
     U_Q,
     U_Q_DOT,
-    U_SPEED,
     Y_CC,
     Y_CD,
     Y_CL,
@@ -63,28 +68,36 @@ from .base import (
     Y_CN,
     Y_F,
     Model,
+    kernel_tuple,
+    kernel_values,
     param,
 )
-from .bielawa import ALPHA_S0, MACH_CAP, bielawa_increments, pack_tables, polar_quantities, stall_angle
+from .bielawa import (
+    MACH_CAP,
+    SynthesizedParameters,
+    bielawa_increments,
+    polar_quantities,
+    rate_terms,
+    stall_angle,
+)
 
 DEG = math.pi / 180.0
 PH_ATT, PH_SEP, PH_DS, PH_RE = 0, 1, 2, 3
 
 
 @dataclass(frozen=True, kw_only=True)
-class GangwaniParameters(IndicialParameters):
-    """Parameters of the Gangwani-type reconstruction (every phase factor 1: Bielawa's coefficients)."""
+class GangwaniParameters(SynthesizedParameters, IndicialParameters):
+    """Parameters of the Gangwani-type reconstruction (every phase factor 1: Bielawa's coefficients).
 
-    cl_alpha: float = param(2.0 * math.pi, "1/rad", "linear-range lift slope C_Lalpha of the tables", lo=0.0)
-    cm_alpha: float = param(0.0, "1/rad", "linear-range moment slope C_Malpha of the tables", lo=-5.0, hi=5.0)
-    alpha_ss_deg: float = param(13.0, "deg", "static stall angle (angle of the static C_L max)", lo=1.0, hi=40.0)
-    alpha_s0_deg: float = param(ALPHA_S0 / DEG, "deg", "Bielawa's M = 0 stall angle of sigma", lo=1.0, hi=40.0)
-    stall_angle: str = param(
-        "bielawa", doc="stall angle of sigma: 'bielawa' (alpha_s0 (1 - M)) or 'polar'", choices=("bielawa", "polar")
-    )
-    k_ds_deg: float = param(30.0, "deg", "dynamic stall angle alpha_ds = alpha_ss + k_ds sqrt(|A|)", lo=0.0, hi=200.0)
-    dalpha_re_deg: float = param(2.0, "deg", "reattachment below alpha_ss - dalpha_re", lo=0.0, hi=20.0)
-    t_phase: float = param(1.0, "semichords", "lag of the phase factors", lo=0.01, hi=50.0)
+    The indicial constants of the Beddoes front end, Bielawa's parameters (:class:`~dynstall.models.bielawa.
+    SynthesizedParameters`), then the phase logic and the per-phase factors.
+    """
+
+    k_ds_deg: float = param(30.0, "deg", "dynamic stall angle alpha_ds = alpha_ss + k_ds sqrt(|A|)", lo=0.0, hi=200.0,
+                            kernel="scalar", kernel_name="k_ds")  # fmt: skip
+    dalpha_re_deg: float = param(2.0, "deg", "reattachment below alpha_ss - dalpha_re", lo=0.0, hi=20.0,
+                                 kernel="scalar", kernel_name="dalpha_re")  # fmt: skip
+    t_phase: float = param(1.0, "semichords", "lag of the phase factors", lo=0.01, hi=50.0, kernel="scalar")
     ka_att: float = param(1.0, "-", "angle-shift factor, attached phase", lo=-5.0, hi=5.0)
     kc_att: float = param(1.0, "-", "load-increment factor, attached phase", lo=-5.0, hi=5.0)
     ka_sep: float = param(1.0, "-", "angle-shift factor, trailing-edge separation phase", lo=-5.0, hi=5.0)
@@ -93,43 +106,18 @@ class GangwaniParameters(IndicialParameters):
     kc_ds: float = param(1.0, "-", "load-increment factor, dynamic stall phase", lo=-5.0, hi=5.0)
     ka_re: float = param(1.0, "-", "angle-shift factor, reattachment phase", lo=-5.0, hi=5.0)
     kc_re: float = param(1.0, "-", "load-increment factor, reattachment phase", lo=-5.0, hi=5.0)
-    abs_b: bool = param(True, doc="sigma_max with |B| (C code) rather than signed B", choices=(True, False))
-    symmetric: bool = param(True, doc="symmetrize the increments by sign(alpha)", choices=(True, False))
 
 
-class GangwaniKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    cd0: np.ndarray
-    cl_alpha: np.ndarray
-    cm_alpha: np.ndarray
-    alpha_ss: np.ndarray
-    alpha0: np.ndarray
-    alpha_s0: float
-    stall_law: int
-    abs_b: int
-    symmetric: int
-    k_ds: float
-    dalpha_re: float
-    t_phase: float
-    ka: np.ndarray
-    kc: np.ndarray
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    a3: float
-    a4: float
-    b3: float
-    b4: float
-    a5: float
-    b5: float
-    k_factor: float
+#: The packed parameters: the static tables (:data:`~dynstall.models._rotorcraft.STATIC_TABLE_FIELDS`), the fields
+#: declared with the parameters (``param(kernel=...)``), then the zero-lift angle of each polar and the phase
+#: factors by phase (``PH_ATT ... PH_RE``).
+GangwaniKernel = kernel_tuple(
+    "GangwaniKernel",
+    GangwaniParameters,
+    __name__,
+    before=STATIC_TABLE_FIELDS,
+    after=(("alpha0", np.ndarray), ("ka", np.ndarray), ("kc", np.ndarray)),
+)
 
 
 S_ADOT = N_ATTACHED
@@ -168,25 +156,14 @@ def gangwani_step(kp, x, u, y):
     """One step: Beddoes front end, phase, lagged phase factors, Bielawa increments at alpha_E, loads."""
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
-    v = max(u[U_SPEED], SPEED_FLOOR)
     mach = min(u[U_MACH], MACH_CAP)
-    dt = u[U_DT]
-    first = dt <= 0.0
-    c_over_v = kp.chord / v
-    ds = 2.0 * dt / c_over_v
-    im, wm = mach_weight(kp.mach_grid, mach)
+    v, dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(
         kp, x, 0, alpha, adot, u[U_Q], u[U_Q_DOT], mach, ds, c_over_v, first, cl_alpha
     )
-    if first:
-        x[S_ADDOT] = 0.0
-    else:
-        x[S_ADDOT] = (adot - x[S_ADOT]) / dt
-    x[S_ADOT] = adot
-    a_rate = kp.chord * adot / (2.0 * v)
-    b_acc = kp.chord * kp.chord * x[S_ADDOT] / (4.0 * v * v)
+    a_rate, b_acc = rate_terms(x, S_ADOT, S_ADDOT, adot, dt, kp.chord, v)  # Bielawa's A and B
     # flow phase from alpha_E (symmetric in sign about alpha0)
     rel = wrap_pi(alpha_e - alpha0)
     rising = a_rate * rel > 0.0
@@ -232,17 +209,6 @@ def gangwani_step(kp, x, u, y):
     y[Y_CNI] = cni
 
 
-@jit
-def gangwani_init(kp, x, u, y):
-    """Steady state of the input row ``u`` (deficiencies zero)."""
-    for i in range(x.shape[0]):
-        x[i] = 0.0
-    x[S_ADOT] = u[U_ALPHA_DOT]
-    row = u.copy()
-    row[U_DT] = 0.0
-    gangwani_step(kp, x, row, y)
-
-
 class Gangwani(Model):
     """Gangwani-type synthesized data model, labelled reconstruction (registry name ``gangwani``).
 
@@ -267,7 +233,6 @@ class Gangwani(Model):
     n_states = N_STATES
     diagnostic_names = DIAGNOSTICS
     schedule_fields = ("cl_alpha", "cm_alpha", "alpha_ss_deg")
-    init = staticmethod(gangwani_init)
     step = staticmethod(gangwani_step)
 
     @classmethod
@@ -279,18 +244,11 @@ class Gangwani(Model):
     def pack(self) -> GangwaniKernel:
         p = self.parameters
         return GangwaniKernel(
-            **pack_tables(self),
+            **static_table_values(self, "it reads the static tables at shifted angles"),
+            **kernel_values(p, self.schedule()),  # every parameter declared with param(kernel=...)
             alpha0=np.array([pol.alpha0_cl for pol in self.family.polars], dtype=float),
-            alpha_s0=p.alpha_s0_deg * DEG,
-            stall_law=0 if p.stall_angle == "bielawa" else 1,
-            abs_b=1 if p.abs_b else 0,
-            symmetric=1 if p.symmetric else 0,
-            k_ds=p.k_ds_deg * DEG,
-            dalpha_re=p.dalpha_re_deg * DEG,
-            t_phase=p.t_phase,
             ka=np.array([p.ka_att, p.ka_sep, p.ka_ds, p.ka_re]),
             kc=np.array([p.kc_att, p.kc_sep, p.kc_ds, p.kc_re]),
-            **indicial_values(p),
         )
 
     def max_step(self) -> float:
