@@ -55,29 +55,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import blend_weight, clip, deficiency, jit, lerp, mach_weight, wrap_pi
-from ._rotorcraft import (
-    N_ATTACHED,
-    IndicialParameters,
-    beddoes_attached,
-    indicial_values,
-    per_mach,
-    table_at,
-)
+from ..numerics import blend_weight, clip, deficiency, jit, lerp, wrap_pi
+from ._rotorcraft import N_ATTACHED, IndicialParameters, beddoes_attached, step_inputs, table_at
 from .base import (
-    SPEED_FLOOR,
     U_ALPHA,
     U_ALPHA_DOT,
-    U_DT,
     U_MACH,
     U_Q,
     U_Q_DOT,
-    U_SPEED,
     Y_CC,
     Y_CD,
     Y_CL,
@@ -85,6 +74,8 @@ from .base import (
     Y_CN,
     Y_F,
     Model,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -95,47 +86,96 @@ DEG = math.pi / 180.0
 class ShengParameters(IndicialParameters):
     """Parameters of the Sheng–Galbraith–Coton model (defaults: NACA 0012, M = 0.3 row, see module docs)."""
 
-    cn_alpha: float = param(0.128 / DEG, "1/rad", "normal-force slope C_Nalpha", lo=0.0, lo_open=True)
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0)
-    cd0: float = param(0.005, "-", "drag at zero lift C_D0", lo=-0.1, hi=1.0)
-    cm0: float = param(0.0, "-", "moment at zero lift C_M0", lo=-1.0, hi=1.0)
-    alpha_ss_deg: float = param(13.5, "deg", "static stall angle, positive side", lo=0.5, hi=40.0)
-    alpha_ss_neg_deg: float = param(-13.5, "deg", "static stall angle, negative side", lo=-40.0, hi=-0.5)
-    k0: float = param(0.01, "-", "centre-of-pressure fit K0", lo=-0.5, hi=0.5)
-    k1: float = param(-0.14, "-", "centre-of-pressure fit K1", lo=-2.0, hi=2.0)
-    k2: float = param(0.04, "-", "centre-of-pressure fit K2", lo=-2.0, hi=2.0)
-    m: float = param(2.0, "-", "centre-of-pressure fit exponent m", lo=0.1, hi=10.0)
-    dalpha_ds_deg: float = param(3.0, "deg", "alpha_ds0 - alpha_ss: dynamic stall angle excess at r >= r0", lo=0.0,
-                                 hi=20.0)  # fmt: skip
-    r0: float = param(0.014, "-", "reduced pitch rate r0 at which alpha_cr reaches alpha_ds0", lo=1e-5, hi=1.0)
-    t_alpha: float = param(1.0, "semichords", "lag T_alpha of the onset angle alpha'", lo=0.01, hi=100.0)
-    tf: float = param(3.5, "semichords", "separation-point lag T_f", lo=0.01, hi=100.0)
-    tvl: float = param(4.0, "semichords", "vortex convection time T_vl", lo=0.1, hi=100.0)
-    tv: float = param(11.0, "semichords", "vortex decay time T_v", lo=0.1, hi=100.0)
-    vb1: float = param(0.7, "-", "vortex lift gain B1 (named vb1: b1 is the indicial exponent)", lo=0.0, hi=20.0)
-    vb2: float = param(0.25, "-", "vortex moment gain B2 (named vb2: b2 is the indicial exponent)", lo=0.0, hi=5.0)
-    e0: float = param(0.04, "-", "chord-force offset E0", lo=0.0, hi=1.0)
-    eta: float = param(0.975, "-", "chord-force recovery factor eta", lo=0.0, hi=1.0)
-    df: float = param(4.0, "-", "post-stall chord-force drop D_f: f''^(D_f C_Nalpha (|alpha'| - alpha_cr))", lo=0.0,
-                      hi=100.0)  # fmt: skip
+    cn_alpha: float = param(
+        0.128 / DEG, "1/rad", "normal-force slope C_Nalpha", lo=0.0, lo_open=True, kernel="per_mach"
+    )
+    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0, kernel="per_mach", kernel_name="alpha0")
+    cd0: float = param(0.005, "-", "drag at zero lift C_D0", lo=-0.1, hi=1.0, kernel="per_mach")
+    cm0: float = param(0.0, "-", "moment at zero lift C_M0", lo=-1.0, hi=1.0, kernel="per_mach")
+    alpha_ss_deg: float = param(
+        13.5, "deg", "static stall angle, positive side", lo=0.5, hi=40.0, kernel="per_mach", kernel_name="alpha_ss"
+    )
+    alpha_ss_neg_deg: float = param(
+        -13.5,
+        "deg",
+        "static stall angle, negative side",
+        lo=-40.0,
+        hi=-0.5,
+        kernel="per_mach",
+        kernel_name="alpha_ss_neg",
+    )
+    k0: float = param(0.01, "-", "centre-of-pressure fit K0", lo=-0.5, hi=0.5, kernel="per_mach")
+    k1: float = param(-0.14, "-", "centre-of-pressure fit K1", lo=-2.0, hi=2.0, kernel="per_mach")
+    k2: float = param(0.04, "-", "centre-of-pressure fit K2", lo=-2.0, hi=2.0, kernel="per_mach")
+    m: float = param(2.0, "-", "centre-of-pressure fit exponent m", lo=0.1, hi=10.0, kernel="scalar")
+    dalpha_ds_deg: float = param(
+        3.0,
+        "deg",
+        "alpha_ds0 - alpha_ss: dynamic stall angle excess at r >= r0",
+        lo=0.0,
+        hi=20.0,
+        kernel="scalar",
+        kernel_name="dalpha_ds",
+    )
+    r0: float = param(
+        0.014, "-", "reduced pitch rate r0 at which alpha_cr reaches alpha_ds0", lo=1e-5, hi=1.0, kernel="scalar"
+    )
+    t_alpha: float = param(
+        1.0, "semichords", "lag T_alpha of the onset angle alpha'", lo=0.01, hi=100.0, kernel="scalar"
+    )
+    tf: float = param(3.5, "semichords", "separation-point lag T_f", lo=0.01, hi=100.0, kernel="scalar")
+    tvl: float = param(4.0, "semichords", "vortex convection time T_vl", lo=0.1, hi=100.0, kernel="scalar")
+    tv: float = param(11.0, "semichords", "vortex decay time T_v", lo=0.1, hi=100.0, kernel="scalar")
+    vb1: float = param(
+        0.7, "-", "vortex lift gain B1 (named vb1: b1 is the indicial exponent)", lo=0.0, hi=20.0, kernel="scalar"
+    )
+    vb2: float = param(
+        0.25, "-", "vortex moment gain B2 (named vb2: b2 is the indicial exponent)", lo=0.0, hi=5.0, kernel="scalar"
+    )
+    e0: float = param(0.04, "-", "chord-force offset E0", lo=0.0, hi=1.0, kernel="scalar")
+    eta: float = param(0.975, "-", "chord-force recovery factor eta", lo=0.0, hi=1.0, kernel="scalar")
+    df: float = param(
+        4.0,
+        "-",
+        "post-stall chord-force drop D_f: f''^(D_f C_Nalpha (|alpha'| - alpha_cr))",
+        lo=0.0,
+        hi=100.0,
+        kernel="scalar",
+    )
     break_shift: str = param(
         "signed",
         doc="break-angle shift: 'signed' (+ away from zero lift, - toward it; Pancini) or 'upstroke' (dstoolbox)",
         choices=("signed", "upstroke"),
+        kernel="enum",
+        kernel_name="shift_signed",
+        kernel_values={"signed": 1, "upstroke": 0},
     )
     vortex_moment_sign: str = param(
         "nose-down",
         doc="vortex moment: 'nose-down' (-B2, Pancini, default) or 'turbinesfoam' (+B2)",
         choices=("nose-down", "turbinesfoam"),
+        kernel="enum",
+        kernel_name="moment_sign",
+        kernel_values={"nose-down": -1.0, "turbinesfoam": 1.0},
     )
     static_from_deg: float = param(
-        60.0, "deg", "|alpha - alpha0| where the circulatory loads start to blend into the static polar", lo=0.0,
+        60.0,
+        "deg",
+        "|alpha - alpha0| where the circulatory loads start to blend into the static polar",
+        lo=0.0,
         hi=180.0,
-    )  # fmt: skip
+        kernel="scalar",
+        kernel_name="static_from",
+    )
     static_beyond_deg: float = param(
-        90.0, "deg", "|alpha - alpha0| beyond which the circulatory loads are the static polar's (reverse flow)",
-        lo=0.0, hi=180.0,
-    )  # fmt: skip
+        90.0,
+        "deg",
+        "|alpha - alpha0| beyond which the circulatory loads are the static polar's (reverse flow)",
+        lo=0.0,
+        hi=180.0,
+        kernel="scalar",
+        kernel_name="static_beyond",
+    )
 
     def check(self) -> None:
         if not self.static_from_deg < self.static_beyond_deg:
@@ -145,50 +185,16 @@ class ShengParameters(IndicialParameters):
             )
 
 
-class ShengKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    f_tab: np.ndarray
-    cn_alpha: np.ndarray
-    alpha0: np.ndarray
-    cd0: np.ndarray
-    cm0: np.ndarray
-    alpha_ss: np.ndarray
-    alpha_ss_neg: np.ndarray
-    k0: np.ndarray
-    k1: np.ndarray
-    k2: np.ndarray
-    m: float
-    dalpha_ds: float
-    r0: float
-    t_alpha: float
-    tf: float
-    tvl: float
-    tv: float
-    vb1: float
-    vb2: float
-    e0: float
-    eta: float
-    df: float
-    shift_signed: int
-    moment_sign: float
-    static_from: float
-    static_beyond: float
-    cn_tab: np.ndarray
-    cc_tab: np.ndarray
-    cm_tab: np.ndarray
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    a3: float
-    a4: float
-    b3: float
-    b4: float
-    a5: float
-    b5: float
-    k_factor: float
+#: The packed parameters: the Mach grid, chord and separation-point table, the fields declared with the parameters
+#: (``param(kernel=...)``: the indicial constants, the per-Mach airfoil quantities, the lags and gains, the options),
+#: then the static tables the loads blend into far from attached flow (item 7).
+ShengKernel = kernel_tuple(
+    "ShengKernel",
+    ShengParameters,
+    __name__,
+    before=(("mach_grid", np.ndarray), ("chord", float), ("alpha_grid", np.ndarray), ("f_tab", np.ndarray)),
+    after=(("cn_tab", np.ndarray), ("cc_tab", np.ndarray), ("cm_tab", np.ndarray)),
+)
 
 
 S_DALPHA = N_ATTACHED
@@ -228,13 +234,8 @@ def sheng_step(kp, x, u, y):
     """One step of the Sheng–Galbraith–Coton model (items 1-6 of the module docstring)."""
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
-    v = max(u[U_SPEED], SPEED_FLOOR)
     mach = u[U_MACH]
-    dt = u[U_DT]
-    first = dt <= 0.0
-    c_over_v = kp.chord / v
-    ds = 2.0 * dt / c_over_v
-    im, wm = mach_weight(kp.mach_grid, mach)
+    _v, _dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
     cn_alpha = lerp(kp.cn_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     # 1. attached flow
@@ -359,44 +360,18 @@ class Sheng(Model):
         )
 
     def pack(self) -> ShengKernel:
-        p = self.parameters
         if self.family is None:
             raise PolarError(f"{self.name} needs a static polar (separation point from the static C_N)")
-        sched = self.schedule()
+        fam = self.family
         return ShengKernel(
             mach_grid=self.mach_grid,
             chord=1.0,
-            alpha_grid=np.ascontiguousarray(self.family.alpha_grid, dtype=float),
-            f_tab=np.ascontiguousarray(self.family.table(lambda pol: pol.f_st), dtype=float),
-            cn_alpha=per_mach(sched, "cn_alpha"),
-            alpha0=per_mach(sched, "alpha0_deg", DEG),
-            cd0=per_mach(sched, "cd0"),
-            cm0=per_mach(sched, "cm0"),
-            alpha_ss=per_mach(sched, "alpha_ss_deg", DEG),
-            alpha_ss_neg=per_mach(sched, "alpha_ss_neg_deg", DEG),
-            k0=per_mach(sched, "k0"),
-            k1=per_mach(sched, "k1"),
-            k2=per_mach(sched, "k2"),
-            m=p.m,
-            dalpha_ds=p.dalpha_ds_deg * DEG,
-            r0=p.r0,
-            t_alpha=p.t_alpha,
-            tf=p.tf,
-            tvl=p.tvl,
-            tv=p.tv,
-            vb1=p.vb1,
-            vb2=p.vb2,
-            e0=p.e0,
-            eta=p.eta,
-            df=p.df,
-            shift_signed=1 if p.break_shift == "signed" else 0,
-            moment_sign=-1.0 if p.vortex_moment_sign == "nose-down" else 1.0,
-            static_from=p.static_from_deg * DEG,
-            static_beyond=p.static_beyond_deg * DEG,
-            cn_tab=np.ascontiguousarray(self.family.table("cn"), dtype=float),
-            cc_tab=np.ascontiguousarray(self.family.table("cc"), dtype=float),
-            cm_tab=np.ascontiguousarray(self.family.table("cm"), dtype=float),
-            **indicial_values(p),
+            alpha_grid=np.ascontiguousarray(fam.alpha_grid, dtype=float),
+            f_tab=np.ascontiguousarray(fam.table(lambda pol: pol.f_st), dtype=float),
+            **kernel_values(self.parameters, self.schedule()),  # every parameter declared with param(kernel=...)
+            cn_tab=np.ascontiguousarray(fam.table("cn"), dtype=float),
+            cc_tab=np.ascontiguousarray(fam.table("cc"), dtype=float),
+            cm_tab=np.ascontiguousarray(fam.table("cm"), dtype=float),
         )
 
     def max_step(self) -> float:
