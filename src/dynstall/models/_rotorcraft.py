@@ -150,14 +150,6 @@ class IndicialParameters(Parameters):
                             kernel="scalar")  # fmt: skip
 
 
-INDICIAL = ("a1", "a2", "b1", "b2", "a3", "a4", "b3", "b4", "a5", "b5", "k_factor")
-
-
-def indicial_values(p) -> dict:
-    """The indicial constants of a parameter object, as kernel-tuple fields."""
-    return {k: float(getattr(p, k)) for k in INDICIAL}
-
-
 @jit_llvm_inline
 def step_inputs(u, chord, mach_grid, mach):
     """The prologue of a step on input row ``u`` at Mach number ``mach`` (the model's own cap applied):
