@@ -47,13 +47,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
-import numpy as np
-
-from ..errors import PolarError
 from ..numerics import jit, lerp, mach_weight, wrap_pi
-from ._rotorcraft import per_mach, project, rk4_input_step, table_at, table_slope_at
+from ._rotorcraft import STATIC_TABLE_FIELDS, project, rk4_input_step, static_table_values, table_at, table_slope_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -69,6 +65,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -80,42 +78,51 @@ MODE_OFF, MODE_DRIVEN, MODE_SELF = 0, 1, 2
 class SnelParameters(Parameters):
     """Parameters of the Snel model (defaults: T_1 = 4 semichords, k_s = 0.2, ``docs/theory/snel.md``)."""
 
-    cl_alpha: float = param(2.0 * math.pi, "1/rad", "potential-lift slope C_lalpha", lo=0.0, lo_open=True)
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0)
-    alpha_crit_deg: float = param(13.0, "deg", "critical angle of the second K21 branch (static stall angle)",
-                                  lo=0.5, hi=40.0)  # fmt: skip
-    t1: float = param(4.0, "semichords", "first-order lag T_1 of the stall deficit", lo=0.01, hi=100.0)
+    cl_alpha: float = param(
+        2.0 * math.pi, "1/rad", "potential-lift slope C_lalpha", lo=0.0, lo_open=True, kernel="per_mach"
+    )
+    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0, kernel="per_mach", kernel_name="alpha0")
+    alpha_crit_deg: float = param(
+        13.0,
+        "deg",
+        "critical angle of the second K21 branch (static stall angle)",
+        lo=0.5,
+        hi=40.0,
+        kernel="per_mach",
+        kernel_name="alpha_crit",
+    )
+    t1: float = param(4.0, "semichords", "first-order lag T_1 of the stall deficit", lo=0.01, hi=100.0, kernel="scalar")
     second_order: str = param(
         "driven",
         doc="second-order part: 'driven' (no self-excitation, returns to the static polar), 'self-excited' "
         "(transcription as is) or 'off'",
         choices=("driven", "self-excited", "off"),
+        kernel="enum",
+        kernel_name="mode",
+        kernel_values={"driven": MODE_DRIVEN, "self-excited": MODE_SELF, "off": MODE_OFF},
     )
-    k_s: float = param(0.2, "-", "Strouhal-type parameter k_s of the oscillator (unverified constant)", lo=1e-3,
-                       hi=5.0)  # fmt: skip
+    k_s: float = param(
+        0.2,
+        "-",
+        "Strouhal-type parameter k_s of the oscillator (unverified constant)",
+        lo=1e-3,
+        hi=5.0,
+        kernel="scalar",
+    )
     time_base: str = param(
         "semichord",
         doc="oscillator time unit: 'semichord' (s = 2Ut/c) or 'chord' (Ut/c)",
         choices=("semichord", "chord"),
+        kernel="enum",
+        kernel_name="kappa",
+        kernel_values={"semichord": 1.0, "chord": 0.5},
     )
 
 
-class SnelKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    cd0: np.ndarray
-    cl_alpha: np.ndarray
-    alpha0: np.ndarray
-    alpha_crit: np.ndarray
-    t1: float
-    mode: int
-    k_s: float
-    kappa: float
+#: The packed parameters: the static tables (:data:`~dynstall.models._rotorcraft.STATIC_TABLE_FIELDS`) and the
+#: fields declared with the parameters (``param(kernel=...)``: per-Mach slope and angles in radians, the lag, the
+#: oscillator's mode code and ``kappa``, the time unit of the oscillator in semichords).
+SnelKernel = kernel_tuple("SnelKernel", SnelParameters, __name__, before=STATIC_TABLE_FIELDS)
 
 
 (S_DLAG, S_Z, S_ZP) = range(3)
@@ -273,27 +280,9 @@ class Snel(Model):
         )
 
     def pack(self) -> SnelKernel:
-        p = self.parameters
-        fam = self.family
-        if fam is None:
-            raise PolarError(f"{self.name} needs a static polar")
-        sched = self.schedule()
         return SnelKernel(
-            mach_grid=self.mach_grid,
-            chord=1.0,
-            alpha_grid=np.ascontiguousarray(fam.alpha_grid, dtype=float),
-            cl_tab=np.ascontiguousarray(fam.table("cl")),
-            cd_tab=np.ascontiguousarray(fam.table("cd")),
-            cm_tab=np.ascontiguousarray(fam.table("cm")),
-            f_tab=np.ascontiguousarray(fam.table(lambda pol: pol.f_st)),
-            cd0=np.array([pol.cd0 for pol in fam.polars], dtype=float),
-            cl_alpha=per_mach(sched, "cl_alpha"),
-            alpha0=per_mach(sched, "alpha0_deg", DEG),
-            alpha_crit=per_mach(sched, "alpha_crit_deg", DEG),
-            t1=p.t1,
-            mode={"off": MODE_OFF, "driven": MODE_DRIVEN, "self-excited": MODE_SELF}[p.second_order],
-            k_s=p.k_s,
-            kappa=1.0 if p.time_base == "semichord" else 0.5,
+            **static_table_values(self),
+            **kernel_values(self.parameters, self.schedule()),  # every parameter declared with param(kernel=...)
         )
 
     def max_step(self) -> float:
