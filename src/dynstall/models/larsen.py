@@ -42,13 +42,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import ParameterError, PolarError
 from ..numerics import jit, lerp, mach_weight, wrap_pi
-from ._rotorcraft import per_mach, project, rk4_input_step, table_at
+from ._rotorcraft import project, rk4_input_step, table_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -66,6 +65,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -77,23 +78,51 @@ TWO_PI = 2.0 * math.pi
 class LarsenParameters(Parameters):
     """Parameters of the Larsen–Nielsen–Krenk model (rates per semichord of travel, ``s = 2Ut/c``)."""
 
-    cl_alpha: float = param(2.0 * math.pi, "1/rad", "attached-flow lift slope C_lalpha", lo=0.0, lo_open=True)
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0)
-    a1: float = param(0.165, "-", "Wagner (Jones) amplitude A1", lo=0.0, hi=1.0)
-    a2: float = param(0.335, "-", "Wagner (Jones) amplitude A2", lo=0.0, hi=1.0)
-    b1: float = param(0.0455, "1/semichord", "Wagner (Jones) rate b1", lo=0.0, lo_open=True, hi=10.0)
-    b2: float = param(0.3, "1/semichord", "Wagner (Jones) rate b2", lo=0.0, lo_open=True, hi=10.0)
+    cl_alpha: float = param(
+        2.0 * math.pi, "1/rad", "attached-flow lift slope C_lalpha", lo=0.0, lo_open=True, kernel="per_mach"
+    )
+    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0, kernel="per_mach", kernel_name="alpha0")
+    a1: float = param(0.165, "-", "Wagner (Jones) amplitude A1", lo=0.0, hi=1.0, kernel="scalar")
+    a2: float = param(0.335, "-", "Wagner (Jones) amplitude A2", lo=0.0, hi=1.0, kernel="scalar")
+    b1: float = param(0.0455, "1/semichord", "Wagner (Jones) rate b1", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    b2: float = param(0.3, "1/semichord", "Wagner (Jones) rate b2", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
     omega3: float = param(
-        0.1, "1/semichord", "rate of the separation lag (unconfirmed default)", lo=0.0, lo_open=True, hi=10.0
+        0.1,
+        "1/semichord",
+        "rate of the separation lag (unconfirmed default)",
+        lo=0.0,
+        lo_open=True,
+        hi=10.0,
+        kernel="scalar",
     )
     omega4: float = param(
-        0.075, "1/semichord", "decay rate of the vortex lift (unconfirmed default)", lo=0.0, lo_open=True, hi=10.0
+        0.075,
+        "1/semichord",
+        "decay rate of the vortex lift (unconfirmed default)",
+        lo=0.0,
+        lo_open=True,
+        hi=10.0,
+        kernel="scalar",
     )
-    alpha_v_deg: float = param(15.0, "deg", "vortex-shedding angle, positive side (polar: static stall angle)",
-                               lo=0.5, hi=60.0)  # fmt: skip
-    alpha_v_neg_deg: float = param(-15.0, "deg", "vortex-shedding angle, negative side (polar: angle of min C_L)",
-                                   lo=-60.0, hi=-0.5)  # fmt: skip
-    vortex: bool = param(True, doc="leading-edge vortex lift on", choices=(True, False))
+    alpha_v_deg: float = param(
+        15.0,
+        "deg",
+        "vortex-shedding angle, positive side (polar: static stall angle)",
+        lo=0.5,
+        hi=60.0,
+        kernel="per_mach",
+        kernel_name="alpha_v",
+    )
+    alpha_v_neg_deg: float = param(
+        -15.0,
+        "deg",
+        "vortex-shedding angle, negative side (polar: angle of min C_L)",
+        lo=-60.0,
+        hi=-0.5,
+        kernel="per_mach",
+        kernel_name="alpha_v_neg",
+    )
+    vortex: bool = param(True, doc="leading-edge vortex lift on", choices=(True, False), kernel="enum")
 
     def check(self) -> None:
         if self.a1 + self.a2 > 1.0 + 1e-12:
@@ -105,26 +134,23 @@ class LarsenParameters(Parameters):
             )
 
 
-class LarsenKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    theta_tab: np.ndarray
-    cd0: np.ndarray
-    cl_alpha: np.ndarray
-    alpha0: np.ndarray
-    alpha_v: np.ndarray
-    alpha_v_neg: np.ndarray
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    omega3: float
-    omega4: float
-    vortex: int
+#: The packed parameters: the Mach grid, chord, static tables and ``C_D0`` per Mach, the table of the separation
+#: angle ``theta`` (``[n_mach, n_alpha]``), then the fields declared with the parameters (``param(kernel=...)``).
+LarsenKernel = kernel_tuple(
+    "LarsenKernel",
+    LarsenParameters,
+    __name__,
+    before=(
+        ("mach_grid", np.ndarray),
+        ("chord", float),
+        ("alpha_grid", np.ndarray),
+        ("cl_tab", np.ndarray),
+        ("cd_tab", np.ndarray),
+        ("cm_tab", np.ndarray),
+        ("theta_tab", np.ndarray),
+        ("cd0", np.ndarray),
+    ),
+)
 
 
 (S_Y1, S_Y2, S_TH, S_CV) = range(4)
@@ -332,17 +358,7 @@ class Larsen(Model):
             cm_tab=np.ascontiguousarray(fam.table("cm")),
             theta_tab=np.ascontiguousarray(np.array(theta)),
             cd0=np.array([pol.cd0 for pol in fam.polars], dtype=float),
-            cl_alpha=per_mach(sched, "cl_alpha"),
-            alpha0=per_mach(sched, "alpha0_deg", DEG),
-            alpha_v=per_mach(sched, "alpha_v_deg", DEG),
-            alpha_v_neg=per_mach(sched, "alpha_v_neg_deg", DEG),
-            a1=p.a1,
-            a2=p.a2,
-            b1=p.b1,
-            b2=p.b2,
-            omega3=p.omega3,
-            omega4=p.omega4,
-            vortex=1 if p.vortex else 0,
+            **kernel_values(p, sched),  # every parameter declared with param(kernel=...)
         )
 
     def max_step(self) -> float:
