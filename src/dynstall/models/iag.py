@@ -48,14 +48,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import ParameterError, PolarError
 from ..numerics import jit, lerp, mach_weight, wrap_pi
 from ..polar import kirchhoff_f
-from ._rotorcraft import per_mach, rk4_input_step, table_at, table_slope_at
+from ._rotorcraft import rk4_input_step, table_at, table_slope_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -73,6 +72,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 from .snel import snel_oscillator
@@ -87,59 +88,77 @@ F_FLOOR = 1e-4
 class IAGParameters(Parameters):
     """Parameters of the IAG model (time constants in semichords, ``T = tau c/(2U)``)."""
 
-    cn_alpha: float = param(2.0 * math.pi, "1/rad", "normal-force slope C_Nalpha of the attached range", lo=0.0,
-                            lo_open=True)  # fmt: skip
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle (zero of the C_N line)", lo=-30.0, hi=30.0)
-    cn1: float = param(1.3, "-", "critical lagged C_N' for vortex onset, positive side", lo=0.0, lo_open=True)
-    cn2: float = param(-1.0, "-", "critical lagged C_N', negative side", hi=0.0)
-    a1: float = param(0.3, "-", "attached-flow constant A1", lo=0.0, hi=1.0)
-    a2: float = param(0.7, "-", "attached-flow constant A2", lo=0.0, hi=1.0)
-    b1: float = param(0.7, "-", "attached-flow constant b1", lo=0.0, lo_open=True, hi=10.0)
-    b2: float = param(0.53, "-", "attached-flow constant b2", lo=0.0, lo_open=True, hi=10.0)
-    tau_p: float = param(1.7, "semichords", "pressure lag T_p", lo=0.0, lo_open=True)
-    tau_f: float = param(3.0, "semichords", "separation lag T_f", lo=0.0, lo_open=True)
-    tau_v: float = param(6.0, "semichords", "vortex-lift decay T_v", lo=0.0, lo_open=True)
-    tau_vl: float = param(6.0, "semichords", "vortex travel time T_vl", lo=0.0, lo_open=True)
-    impulsive: bool = param(True, doc="impulsive (apparent-mass) normal force and moment", choices=(True, False))
+    cn_alpha: float = param(
+        2.0 * math.pi,
+        "1/rad",
+        "normal-force slope C_Nalpha of the attached range",
+        lo=0.0,
+        lo_open=True,
+        kernel="per_mach",
+    )
+    alpha0_deg: float = param(
+        0.0, "deg", "zero-lift angle (zero of the C_N line)", lo=-30.0, hi=30.0, kernel="per_mach", kernel_name="alpha0"
+    )
+    cn1: float = param(
+        1.3, "-", "critical lagged C_N' for vortex onset, positive side", lo=0.0, lo_open=True, kernel="per_mach"
+    )
+    cn2: float = param(-1.0, "-", "critical lagged C_N', negative side", hi=0.0, kernel="per_mach")
+    a1: float = param(0.3, "-", "attached-flow constant A1", lo=0.0, hi=1.0, kernel="scalar")
+    a2: float = param(0.7, "-", "attached-flow constant A2", lo=0.0, hi=1.0, kernel="scalar")
+    b1: float = param(0.7, "-", "attached-flow constant b1", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    b2: float = param(0.53, "-", "attached-flow constant b2", lo=0.0, lo_open=True, hi=10.0, kernel="scalar")
+    tau_p: float = param(1.7, "semichords", "pressure lag T_p", lo=0.0, lo_open=True, kernel="scalar")
+    tau_f: float = param(3.0, "semichords", "separation lag T_f", lo=0.0, lo_open=True, kernel="scalar")
+    tau_v: float = param(6.0, "semichords", "vortex-lift decay T_v", lo=0.0, lo_open=True, kernel="scalar")
+    tau_vl: float = param(6.0, "semichords", "vortex travel time T_vl", lo=0.0, lo_open=True, kernel="scalar")
+    impulsive: bool = param(
+        True, doc="impulsive (apparent-mass) normal force and moment", choices=(True, False), kernel="enum"
+    )
     second_order: str = param(
         "off",
         doc="second-order term: 'off' (the first-order state-space model), 'driven' (forced by the departure from "
         "the static normal force, returns to the static polar) or 'self-excited' (the transcription as is)",
         choices=("off", "driven", "self-excited"),
+        kernel="enum",
+        kernel_name="mode",
+        kernel_values={"off": MODE_OFF, "driven": MODE_DRIVEN, "self-excited": MODE_SELF},
     )
-    k_s: float = param(0.2, "-", "Strouhal-type constant k_s of the second-order term", lo=1e-3, hi=5.0)
-    alpha_crit_deg: float = param(13.0, "deg", "critical angle of the second-order damping branch", lo=0.5, hi=40.0)
+    k_s: float = param(
+        0.2, "-", "Strouhal-type constant k_s of the second-order term", lo=1e-3, hi=5.0, kernel="scalar"
+    )
+    alpha_crit_deg: float = param(
+        13.0,
+        "deg",
+        "critical angle of the second-order damping branch",
+        lo=0.5,
+        hi=40.0,
+        kernel="per_mach",
+        kernel_name="alpha_crit",
+    )
 
     def check(self) -> None:
         if self.a1 + self.a2 > 1.0 + 1e-12:
             raise ParameterError(f"a1 + a2 must not exceed 1, got {self.a1} + {self.a2} = {self.a1 + self.a2:g}")
 
 
-class IAGKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cn_tab: np.ndarray
-    cc_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    cd0: np.ndarray
-    cn_alpha: np.ndarray
-    alpha0: np.ndarray
-    cn1: np.ndarray
-    cn2: np.ndarray
-    alpha_crit: np.ndarray
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    tau_p: float
-    tau_f: float
-    tau_v: float
-    tau_vl: float
-    impulsive: int
-    mode: int
-    k_s: float
+#: The packed parameters: the Mach grid, chord, the static ``C_N, C_C, C_M`` tables, the separation point of the
+#: sine law (``[n_mach, n_alpha]``) and ``C_D0`` per Mach, then the fields declared with the parameters
+#: (``param(kernel=...)``).
+IAGKernel = kernel_tuple(
+    "IAGKernel",
+    IAGParameters,
+    __name__,
+    before=(
+        ("mach_grid", np.ndarray),
+        ("chord", float),
+        ("alpha_grid", np.ndarray),
+        ("cn_tab", np.ndarray),
+        ("cc_tab", np.ndarray),
+        ("cm_tab", np.ndarray),
+        ("f_tab", np.ndarray),
+        ("cd0", np.ndarray),
+    ),
+)
 
 
 # continuous states, then the discrete vortex clock, the vortex centre of pressure and the input memory
@@ -376,7 +395,6 @@ class IAG(Model):
         )
 
     def pack(self) -> IAGKernel:
-        p = self.parameters
         fam = self.family
         if fam is None:
             raise PolarError(f"{self.name} needs a static polar")
@@ -393,22 +411,7 @@ class IAG(Model):
             cm_tab=np.ascontiguousarray(fam.table("cm")),
             f_tab=np.ascontiguousarray(np.array(f)),
             cd0=np.array([pol.cd0 for pol in fam.polars], dtype=float),
-            cn_alpha=per_mach(sched, "cn_alpha"),
-            alpha0=per_mach(sched, "alpha0_deg", DEG),
-            cn1=per_mach(sched, "cn1"),
-            cn2=per_mach(sched, "cn2"),
-            alpha_crit=per_mach(sched, "alpha_crit_deg", DEG),
-            a1=p.a1,
-            a2=p.a2,
-            b1=p.b1,
-            b2=p.b2,
-            tau_p=p.tau_p,
-            tau_f=p.tau_f,
-            tau_v=p.tau_v,
-            tau_vl=p.tau_vl,
-            impulsive=1 if p.impulsive else 0,
-            mode={"off": MODE_OFF, "driven": MODE_DRIVEN, "self-excited": MODE_SELF}[p.second_order],
-            k_s=p.k_s,
+            **kernel_values(self.parameters, sched),  # every parameter declared with param(kernel=...)
         )
 
     def max_step(self) -> float:
