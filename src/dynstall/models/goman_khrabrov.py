@@ -43,13 +43,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import PolarError
 from ..numerics import clip, deficiency, jit, lerp, mach_weight
-from ._rotorcraft import per_mach, project, table_at
+from ._rotorcraft import project, table_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -65,6 +64,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -75,50 +76,73 @@ DEG = math.pi / 180.0
 class GomanKhrabrovParameters(Parameters):
     """Parameters of the Goman–Khrabrov model (defaults tau_1 = 3, tau_2 = 5 c/U, ``docs/theory/goman_khrabrov.md``)."""
 
-    tau1: float = param(3.0, "c/U", "relaxation time constant tau_1", lo=0.0, lo_open=True, hi=100.0)
-    tau2: float = param(5.0, "c/U", "stall-delay time constant tau_2", lo=0.0, hi=100.0)
+    tau1: float = param(3.0, "c/U", "relaxation time constant tau_1", lo=0.0, lo_open=True, hi=100.0, kernel="scalar")
+    tau2: float = param(5.0, "c/U", "stall-delay time constant tau_2", lo=0.0, hi=100.0, kernel="scalar")
     tau2_mode: str = param(
         "always",
         doc="'always' (Goman-Khrabrov 1994) or 'downstroke' (tau_2 only while alpha_dot < 0, Jategaonkar)",
         choices=("always", "downstroke"),
+        kernel="enum",
+        kernel_name="tau2_down",
+        kernel_values={"always": 0, "downstroke": 1},
     )
     x0: str = param(
-        "polar", doc="static separation: 'polar' (from the static polar) or 'tanh' (Eq. 7.1)", choices=("polar", "tanh")
+        "polar",
+        doc="static separation: 'polar' (from the static polar) or 'tanh' (Eq. 7.1)",
+        choices=("polar", "tanh"),
+        kernel="enum",
+        kernel_name="x0_tanh",
+        kernel_values={"polar": 0, "tanh": 1},
     )
-    a1: float = param(20.0, "1/rad", "tanh fit steepness a1 (x0 = 'tanh')", lo=0.1, hi=500.0)
-    alpha_star_deg: float = param(20.0, "deg", "tanh fit break angle alpha* (x0 = 'tanh')", lo=0.0, hi=60.0)
+    a1: float = param(20.0, "1/rad", "tanh fit steepness a1 (x0 = 'tanh')", lo=0.1, hi=500.0, kernel="scalar")
+    alpha_star_deg: float = param(
+        20.0,
+        "deg",
+        "tanh fit break angle alpha* (x0 = 'tanh')",
+        lo=0.0,
+        hi=60.0,
+        kernel="scalar",
+        kernel_name="alpha_star",
+    )
     closure: str = param(
         "blend",
         doc="lift closure: 'blend' (X C_L,att + (1 - X) C_L,fs, exact static recovery) or 'kirchhoff' (C_N)",
         choices=("blend", "kirchhoff"),
+        kernel="enum",
+        kernel_name="closure",
+        kernel_values={"blend": 0, "kirchhoff": 1},
     )
-    cd_x: float = param(0.05, "-", "drag increment C_D,X per unit of separation (Eq. 7.2)", lo=-5.0, hi=5.0)
-    cm_x: float = param(-0.1, "-", "moment increment C_M,X per unit of separation (Eq. 7.2)", lo=-5.0, hi=5.0)
+    cd_x: float = param(
+        0.05, "-", "drag increment C_D,X per unit of separation (Eq. 7.2)", lo=-5.0, hi=5.0, kernel="per_mach"
+    )
+    cm_x: float = param(
+        -0.1, "-", "moment increment C_M,X per unit of separation (Eq. 7.2)", lo=-5.0, hi=5.0, kernel="per_mach"
+    )
 
 
-class GKKernel(NamedTuple):
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    cc_tab: np.ndarray
-    x0_tab: np.ndarray
-    att_tab: np.ndarray
-    fs_tab: np.ndarray
-    cd0: np.ndarray
-    cn_alpha: np.ndarray
-    alpha0: np.ndarray
-    cd_x: np.ndarray
-    cm_x: np.ndarray
-    tau1: float
-    tau2: float
-    tau2_down: int
-    x0_tanh: int
-    a1: float
-    alpha_star: float
-    closure: int
+#: The packed parameters: the Mach grid, chord, static tables, the tables of the static separation ``x_0`` and of
+#: the attached and fully separated loads of the closure (``[n_mach, n_alpha]``), ``C_D0``, ``C_Nalpha`` and the
+#: zero-lift angle of each polar, then the fields declared with the parameters (``param(kernel=...)``).
+GKKernel = kernel_tuple(
+    "GKKernel",
+    GomanKhrabrovParameters,
+    __name__,
+    before=(
+        ("mach_grid", np.ndarray),
+        ("chord", float),
+        ("alpha_grid", np.ndarray),
+        ("cl_tab", np.ndarray),
+        ("cd_tab", np.ndarray),
+        ("cm_tab", np.ndarray),
+        ("cc_tab", np.ndarray),
+        ("x0_tab", np.ndarray),
+        ("att_tab", np.ndarray),
+        ("fs_tab", np.ndarray),
+        ("cd0", np.ndarray),
+        ("cn_alpha", np.ndarray),
+        ("alpha0", np.ndarray),
+    ),
+)
 
 
 S_X, S_X0 = range(2)  # separation point; X0 at the previous sample (the step's input memory)
@@ -299,15 +323,7 @@ class GomanKhrabrov(Model):
             cd0=np.array([pol.cd0 for pol in fam.polars], dtype=float),
             cn_alpha=np.array([pol.cn_alpha for pol in fam.polars], dtype=float),
             alpha0=np.array([pol.alpha0 for pol in fam.polars], dtype=float),
-            cd_x=per_mach(sched, "cd_x"),
-            cm_x=per_mach(sched, "cm_x"),
-            tau1=p.tau1,
-            tau2=p.tau2,
-            tau2_down=1 if p.tau2_mode == "downstroke" else 0,
-            x0_tanh=1 if p.x0 == "tanh" else 0,
-            a1=p.a1,
-            alpha_star=p.alpha_star_deg * DEG,
-            closure=0 if p.closure == "blend" else 1,
+            **kernel_values(p, sched),  # every parameter declared with param(kernel=...)
         )
 
     def max_step(self) -> float:
