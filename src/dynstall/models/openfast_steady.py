@@ -16,35 +16,44 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import PolarError
 from ..numerics import jit
 from ._openfast import KINEMATICS, alpha34, at, bracket, fix_inputs, mpi2pi, raw_inputs
-from .base import Y_CC, Y_CD, Y_CL, Y_CM, Y_CN, Y_F, Model, Parameters, param
+from .base import Y_CC, Y_CD, Y_CL, Y_CM, Y_CN, Y_F, Model, Parameters, kernel_tuple, kernel_values, param
 
 
 @dataclass(frozen=True, kw_only=True)
 class SteadyParameters(Parameters):
     """Parameters of the quasi-steady ``UAMod = 0`` evaluation."""
 
-    kinematics: str = param("openfast", doc="3/4-chord angle: 'linear', 'openfast' or 'openfast-driver'",
-                            choices=tuple(KINEMATICS))  # fmt: skip
-    d34: float = param(0.5, "chords", "distance from the aerodynamic centre to the 3/4-chord point", lo=0.0, hi=1.0)
-    use_cm: bool = param(True, doc="static moment (False: C_m = 0, OpenFAST UseCm)", choices=(True, False))
+    kinematics: str = param(
+        "openfast",
+        doc="3/4-chord angle: 'linear', 'openfast' or 'openfast-driver'",
+        choices=tuple(KINEMATICS),
+        kernel="enum",
+        kernel_name="kin",
+        kernel_values=KINEMATICS,
+    )
+    d34: float = param(
+        0.5, "chords", "distance from the aerodynamic centre to the 3/4-chord point", lo=0.0, hi=1.0, kernel="scalar"
+    )
+    use_cm: bool = param(
+        True, doc="static moment (False: C_m = 0, OpenFAST UseCm)", choices=(True, False), kernel="enum"
+    )
 
 
-class SteadyKernel(NamedTuple):
-    chord: float
-    kin: int
-    d34: float
-    use_cm: int
-    alpha_grid: np.ndarray
-    cl: np.ndarray
-    cd: np.ndarray
-    cm: np.ndarray
+#: The packed parameters: the chord, the fields declared with the parameters (``param(kernel=...)``) and the
+#: static tables of the polar (one row).
+SteadyKernel = kernel_tuple(
+    "SteadyKernel",
+    SteadyParameters,
+    __name__,
+    before=(("chord", float),),
+    after=(("alpha_grid", np.ndarray), ("cl", np.ndarray), ("cd", np.ndarray), ("cm", np.ndarray)),
+)
 
 
 @jit
@@ -86,15 +95,12 @@ class OpenFASTSteady(Model):
     step = staticmethod(steady_init)
 
     def pack(self) -> SteadyKernel:
-        p = self.parameters
         pol = self.polar
         if pol is None:
             raise PolarError(f"{self.name} needs a static polar")
         return SteadyKernel(
             chord=1.0,
-            kin=KINEMATICS[p.kinematics],
-            d34=p.d34,
-            use_cm=1 if p.use_cm else 0,
+            **kernel_values(self.parameters),  # every parameter declared with param(kernel=...)
             alpha_grid=np.ascontiguousarray(pol.alpha, dtype=float),
             cl=np.ascontiguousarray(pol.cl[None, :], dtype=float),
             cd=np.ascontiguousarray(pol.cd[None, :], dtype=float),
