@@ -3,7 +3,9 @@
 Checked on the Leishman–Beddoes model, whose kernel tuple is generated from its parameter declarations: every
 parameter but the meta-option ``profile`` reaches the kernel (a new option cannot be left out of ``pack``), the
 conversions (degrees to radians, choices to codes, per-Mach arrays) are those written out by hand below, and bad
-declarations are refused.
+declarations are refused.  The rotorcraft and other models whose kernel tuple is generated the same way
+(``DECLARED_MODELS``) are checked the same: every parameter is declared unless ``pack`` combines it by hand into a
+named field, and ``pack`` fills the declared fields with :func:`kernel_values`.
 """
 
 from __future__ import annotations
@@ -100,3 +102,48 @@ def test_ua_family_fixed_kernel_values_are_exactly_the_missing_parameters():
 
     class Fine(HGM):  # same parameters: inherits HGM's fixed values
         Parameters = HGMParameters
+
+
+#: Models whose kernel tuple is generated from their parameter declarations, with the parameters their ``pack``
+#: combines by hand into a derived field (parameter -> kernel field); every other parameter is declared.
+DECLARED_MODELS = {
+    "bielawa": {},
+    "gangwani": {f"k{x}_{ph}": f"k{x}" for x in "ac" for ph in ("att", "sep", "ds", "re")},
+    "goman-khrabrov": {},
+    "iag": {},
+    "johnson": {"tau_l": "tau", "tau_d": "tau", "tau_m": "tau"},
+    "larsen": {},
+    "sheng": {},
+    "snel": {},
+    "openfast-steady": {},
+}
+
+
+def _model_class(name):
+    if name == "openfast-steady":
+        from dynstall.models.openfast_steady import OpenFASTSteady
+
+        return OpenFASTSteady
+    from dynstall.registry import get_model
+
+    return get_model(name)
+
+
+@pytest.mark.parametrize("name", sorted(DECLARED_MODELS))
+def test_every_parameter_of_a_declared_model_reaches_its_kernel(name):
+    """A parameter added without ``param(kernel=...)`` (and not combined by hand) fails here, as does a kernel
+    field the declarations name but the tuple lacks, or one ``pack`` fills with other values."""
+    cls = _model_class(name)
+    derived = DECLARED_MODELS[name]
+    decl = kernel_declarations(cls.Parameters)
+    declared = {fname for _k, fname, *_ in decl}
+    assert set(cls.Parameters.names()) - declared == set(derived), name
+    kernel_names = [k for k, *_ in decl]
+    kp_type = type(cls(Polar.from_csv(shipped_data("naca0012_m03_static_polar.csv"))).pack())
+    assert len(set(kernel_names)) == len(kernel_names)
+    assert set(kernel_names) <= set(kp_type._fields) and set(derived.values()) <= set(kp_type._fields)
+    fam = PolarFamily([Polar.from_csv(shipped_data("naca0012_m03_static_polar.csv"))] * 2, machs=[0.2, 0.4])
+    mdl = cls(fam, mach=0.3)
+    kp, values = mdl.pack(), kernel_values(mdl.parameters, mdl.schedule())
+    for k, v in values.items():
+        assert np.array_equal(getattr(kp, k), v), (name, k)
