@@ -23,7 +23,7 @@ import numpy as np
 
 from ..attached import indicial_attached
 from ..errors import PolarError
-from ..numerics import interp2, jit, jit_inline, jit_llvm_inline, mach_weight, rk4_step, wrap_pi
+from ..numerics import interp2, jit, jit_inline, mach_weight, rk4_step, wrap_pi
 from .base import SPEED_FLOOR, U_ALPHA, U_DT, U_SPEED, Parameters, param
 
 DEG = math.pi / 180.0
@@ -150,14 +150,14 @@ class IndicialParameters(Parameters):
                             kernel="scalar")  # fmt: skip
 
 
-@jit_llvm_inline
+@jit_inline
 def step_inputs(u, chord, mach_grid, mach):
     """The prologue of a step on input row ``u`` at Mach number ``mach`` (the model's own cap applied):
     ``(v, dt, first, c_over_v, ds, im, wm)``.
 
     ``v = max(U, SPEED_FLOOR)`` [m/s], ``dt`` [s], ``first`` (``dt <= 0``: the steady state), ``c_over_v = c / v``
     [s], the semichords travelled ``ds = 2 v dt / c`` and the Mach weight ``(im, wm)`` on ``mach_grid``
-    (:func:`dynstall.numerics.mach_weight`).  Inlined by LLVM; it takes the chord and the grid rather than the
+    (:func:`dynstall.numerics.mach_weight`).  Inlined (numba); it takes the chord and the grid rather than the
     kernel tuple, so it is compiled once for every model.
     """
     v = max(u[U_SPEED], SPEED_FLOOR)

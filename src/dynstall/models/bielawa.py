@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..numerics import jit, jit_llvm_inline, lerp, mach_weight
+from ..numerics import jit, jit_inline, lerp, mach_weight
 from ._rotorcraft import STATIC_TABLE_FIELDS, cm_slope, project, static_table_values, table_at
 from .base import (
     SPEED_FLOOR,
@@ -219,7 +219,7 @@ def bielawa_loads(kp, alpha, a_rate, b_acc, mach, y):
     y[Y_DCM] = dcm
 
 
-@jit_llvm_inline
+@jit_inline
 def rate_terms(x, s_adot, s_addot, adot, dt, chord, v):
     """Bielawa's non-dimensional rates ``(A, B) = (c alpha_dot/(2V), c^2 alpha_ddot/(4V^2))``, ``alpha_ddot`` the
     backward difference of ``alpha_dot`` over the step (0 at the first row, ``dt <= 0``); the previous
