@@ -57,7 +57,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -79,12 +78,16 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
 DEG = math.pi / 180.0
 #: Entries of the history ring buffer (per channel).
 N_HIST = 256
+#: Codes of ``stall_lag`` in the kernel tuple (``lag_mode``).
+LAG_RATE, LAG_DELAY = 0, 1
 
 
 # ============================================================================ closed forms (ER (2), (3))
@@ -118,15 +121,33 @@ def wake_response_fit(omega_bar):
 class EricssonParameters(Parameters):
     """Parameters of the Ericsson & Reding model (distances in chords of travel)."""
 
-    eps: float = param(0.5, "-", "wake downwash factor eps_alpha, ER (1) (0.5 fits von Karman-Sears)", lo=0.0, hi=1.0)
+    eps: float = param(
+        0.5, "-", "wake downwash factor eps_alpha, ER (1) (0.5 fits von Karman-Sears)", lo=0.0, hi=1.0, kernel="scalar"
+    )
     dxi_w: float = param(
-        3.0, "chords", "wake lag distance Dxi_w, ER (1) (3 fits von Karman-Sears)", lo=0.0, lo_open=True, hi=50.0
+        3.0,
+        "chords",
+        "wake lag distance Dxi_w, ER (1) (3 fits von Karman-Sears)",
+        lo=0.0,
+        lo_open=True,
+        hi=50.0,
+        kernel="scalar",
     )
     dxi_a: float = param(
-        2.0, "chords", "accelerated-flow equivalent time lag Dxi_a, ER (15) (2 representative; 1-9)", lo=0.0, hi=50.0
+        2.0,
+        "chords",
+        "accelerated-flow equivalent time lag Dxi_a, ER (15) (2 representative; 1-9)",
+        lo=0.0,
+        hi=50.0,
+        kernel="scalar",
     )
     sigma_ratio: float = param(
-        0.25, "-", "pitch-rate camber slope C_Lsigma/C_Lalpha, ER (4a) (thin-airfoil theory 1/4)", lo=-1.0, hi=2.0
+        0.25,
+        "-",
+        "pitch-rate camber slope C_Lsigma/C_Lalpha, ER (4a) (thin-airfoil theory 1/4)",
+        lo=-1.0,
+        hi=2.0,
+        kernel="scalar",
     )
     cm_sigma: float = param(
         -math.pi / 8,
@@ -134,12 +155,25 @@ class EricssonParameters(Parameters):
         "pitch-rate camber moment slope C_msigma about c/4, ER (4b) (thin-airfoil theory -pi/8)",
         lo=-2.0,
         hi=2.0,
+        kernel="scalar",
     )
     alpha_ss_deg: float = param(
-        15.0, "deg", "static stall angle, positive side (default: angle of max static C_L)", lo=-30.0, hi=60.0
+        15.0,
+        "deg",
+        "static stall angle, positive side (default: angle of max static C_L)",
+        lo=-30.0,
+        hi=60.0,
+        kernel="per_mach",
+        kernel_name="alpha_ss",
     )
     alpha_ss_neg_deg: float = param(
-        -15.0, "deg", "static stall angle, negative side (angle of min static C_L)", lo=-60.0, hi=30.0
+        -15.0,
+        "deg",
+        "static stall angle, negative side (angle of min static C_L)",
+        lo=-60.0,
+        hi=30.0,
+        kernel="per_mach",
+        kernel_name="alpha_ss_neg",
     )
     reattach_offset_deg: float = param(
         0.0,
@@ -147,18 +181,34 @@ class EricssonParameters(Parameters):
         "reattachment stall angle below alpha_ss (a second, Re -> 0 static curve; 0: one polar)",
         lo=0.0,
         hi=30.0,
+        kernel="scalar",
+        kernel_name="reattach",
     )
     fairing_deg: float = param(
-        2.0, "deg", "angle over which the accelerated-flow lag is faired in (ER: 2 deg)", lo=0.0, lo_open=True, hi=20.0
+        2.0,
+        "deg",
+        "angle over which the accelerated-flow lag is faired in (ER: 2 deg)",
+        lo=0.0,
+        lo_open=True,
+        hi=20.0,
+        kernel="scalar",
+        kernel_name="fair",
     )
     stall_lag: str = param(
         "rate",
         doc="accelerated-flow lag as the angle it is worth at the current rate, alpha - Dxi_a c alpha_dot/U ('rate', "
         "steady at the loop extremes) or the delayed angle alpha(s - Dxi_a) ('delay')",
         choices=("rate", "delay"),
+        kernel="enum",
+        kernel_name="lag_mode",
+        kernel_values={"rate": LAG_RATE, "delay": LAG_DELAY},
     )
-    wake_lag: bool = param(True, doc="vortex-wake lag ER (1) on", choices=(True, False))
-    apparent_mass: bool = param(True, doc="apparent-mass terms ER (6) on", choices=(True, False))
+    wake_lag: bool = param(
+        True, doc="vortex-wake lag ER (1) on", choices=(True, False), kernel="enum", kernel_name="wake"
+    )
+    apparent_mass: bool = param(
+        True, doc="apparent-mass terms ER (6) on", choices=(True, False), kernel="enum", kernel_name="am"
+    )
 
     def check(self) -> None:
         if not self.alpha_ss_neg_deg < self.alpha_ss_deg:
@@ -169,33 +219,29 @@ class EricssonParameters(Parameters):
             )
 
 
-class EricssonKernel(NamedTuple):
-    """Packed parameters; polar-derived quantities per Mach number of ``mach_grid``, tables ``[n_mach, n_alpha]``."""
-
-    mach_grid: np.ndarray
-    chord: float
-    alpha_grid: np.ndarray
-    cn_table: np.ndarray
-    cc_table: np.ndarray
-    cm_table: np.ndarray
-    f_table: np.ndarray
-    cn_alpha: np.ndarray
-    alpha0: np.ndarray
-    cd0: np.ndarray
-    alpha_ss: np.ndarray
-    alpha_ss_neg: np.ndarray
-    reattach: float
-    eps: float
-    dxi_w: float
-    dxi_a: float
-    sigma_ratio: float
-    cm_sigma: float
-    fair: float
-    lag_mode: int
-    wake: int
-    am: int
-    hstore: float
-    full_circle: int
+#: The packed parameters: the static characteristics of the polar family per Mach number of ``mach_grid`` (tables
+#: ``[n_mach, n_alpha]`` on ``alpha_grid`` [rad]; ``f_table`` the separation point of ``C_N``, ``cn_alpha`` and
+#: ``alpha0`` its slope and zero-lift angle), the fields declared with the parameters (``param(kernel=...)``: the
+#: lag constants, the stall angles per Mach and the angles in radians, the options as codes), the history sampling
+#: distance ``hstore`` [chords] and whether the tables span the full circle.
+EricssonKernel = kernel_tuple(
+    "EricssonKernel",
+    EricssonParameters,
+    __name__,
+    before=(
+        ("mach_grid", np.ndarray),
+        ("chord", float),
+        ("alpha_grid", np.ndarray),
+        ("cn_table", np.ndarray),
+        ("cc_table", np.ndarray),
+        ("cm_table", np.ndarray),
+        ("f_table", np.ndarray),
+        ("cn_alpha", np.ndarray),
+        ("alpha0", np.ndarray),
+        ("cd0", np.ndarray),
+    ),
+    after=(("hstore", float), ("full_circle", int)),
+)
 
 
 # ============================================================================ state layout
@@ -206,7 +252,6 @@ N_CH = 5
 N_STATES = B0 + N_CH * N_HIST
 (Y_ALPHA_D, Y_LAG_W, Y_CN_INST, Y_CN_WAKE, Y_CN_AM) = range(6, 11)
 DIAGNOSTICS = ("alpha_d", "lag_weight", "cn_inst", "cn_wake", "cn_am")
-LAG_RATE, LAG_DELAY = 0, 1
 
 
 @jit
@@ -415,7 +460,6 @@ class Ericsson(Model):
         fam = self.family
         if fam is None:
             raise PolarError("the ericsson model needs a static polar (it evaluates the static characteristics)")
-        sched = self.schedule()
         seps = [pol.separation("cn") for pol in fam.polars]
         grid = np.ascontiguousarray(fam.alpha_grid, dtype=float)
         f_rows = [np.interp(grid, pol.alpha, sp.f) for pol, sp in zip(fam.polars, seps, strict=True)]
@@ -432,18 +476,7 @@ class Ericsson(Model):
             cn_alpha=np.array([sp.slope for sp in seps], dtype=float),
             alpha0=np.array([sp.alpha0 for sp in seps], dtype=float),
             cd0=np.array([pol.cd0 for pol in fam.polars], dtype=float),
-            alpha_ss=np.array([q.alpha_ss_deg * DEG for q in sched], dtype=float),
-            alpha_ss_neg=np.array([q.alpha_ss_neg_deg * DEG for q in sched], dtype=float),
-            reattach=p.reattach_offset_deg * DEG,
-            eps=p.eps,
-            dxi_w=p.dxi_w,
-            dxi_a=p.dxi_a,
-            sigma_ratio=p.sigma_ratio,
-            cm_sigma=p.cm_sigma,
-            fair=p.fairing_deg * DEG,
-            lag_mode=LAG_RATE if p.stall_lag == "rate" else LAG_DELAY,
-            wake=1 if p.wake_lag else 0,
-            am=1 if p.apparent_mass else 0,
+            **kernel_values(p, self.schedule()),  # every parameter declared with param(kernel=...)
             hstore=lag_max / (N_HIST - 8),
             full_circle=1 if full else 0,
         )
