@@ -108,6 +108,7 @@ def test_ua_family_fixed_kernel_values_are_exactly_the_missing_parameters():
 #: combines by hand into a derived field (parameter -> kernel field); every other parameter is declared.
 DECLARED_MODELS = {
     "bielawa": {},
+    "boeing-vertol": {},
     "ericsson": {},
     "gangwani": {f"k{x}_{ph}": f"k{x}" for x in "ac" for ph in ("att", "sep", "ds", "re")},
     "goman-khrabrov": {},

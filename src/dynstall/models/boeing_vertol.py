@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -64,6 +63,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -101,32 +102,55 @@ def _gammas(tc, mach, clamp):
 class BoeingVertolParameters(Parameters):
     """Parameters of the Boeing–Vertol model (airfoil quantities from the polar by default)."""
 
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-180.0, hi=180.0)
-    alpha1_deg: float = param(12.0, "deg", "static stall angle, positive side (f = 0.7 point)", lo=-180.0, hi=180.0)
-    alpha2_deg: float = param(-12.0, "deg", "static stall angle, negative side", lo=-180.0, hi=180.0)
-    thickness: float = param(0.12, "-", "thickness-to-chord ratio t/c (sets gamma_L, gamma_D)", lo=0.0, hi=1.0)
-    k1_pos: float = param(1.0, "-", "factor K1 when |alpha - alpha0| grows", lo=0.0, hi=5.0)
-    k1_neg: float = param(0.5, "-", "factor K1 when |alpha - alpha0| decreases", lo=0.0, hi=5.0)
+    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-180.0, hi=180.0, kernel="per_mach",
+                              kernel_name="alpha0")  # fmt: skip
+    alpha1_deg: float = param(12.0, "deg", "static stall angle, positive side (f = 0.7 point)", lo=-180.0, hi=180.0,
+                              kernel="per_mach", kernel_name="alpha1")  # fmt: skip
+    alpha2_deg: float = param(-12.0, "deg", "static stall angle, negative side", lo=-180.0, hi=180.0,
+                              kernel="per_mach", kernel_name="alpha2")  # fmt: skip
+    thickness: float = param(0.12, "-", "thickness-to-chord ratio t/c (sets gamma_L, gamma_D)", lo=0.0, hi=1.0,
+                             kernel="scalar")  # fmt: skip
+    k1_pos: float = param(1.0, "-", "factor K1 when |alpha - alpha0| grows", lo=0.0, hi=5.0, kernel="scalar")
+    k1_neg: float = param(0.5, "-", "factor K1 when |alpha - alpha0| decreases", lo=0.0, hi=5.0, kernel="scalar")
     gamma_clamp: bool = param(
         True,
         doc="hold gamma_L at gamma_max,L below M_s,L (False: CACTUS/OpenFAST extrapolation)",
         choices=(True, False),
+        kernel="enum",
+        kernel_name="clamp",
     )
     gamma_mach: str = param(
-        "input", doc="Mach number of the gammas: 'input' (the row's) or 'zero' (OpenFAST)", choices=("input", "zero")
+        "input",
+        doc="Mach number of the gammas: 'input' (the row's) or 'zero' (OpenFAST)",
+        choices=("input", "zero"),
+        kernel="enum",
+        kernel_name="mach_zero",
+        kernel_values={"input": 0, "zero": 1},
     )
     rate: str = param(
         "input",
         doc="alpha_34 rate: 'input' (alpha_dot + d34 q_dot) or 'openfast' (lagged backward difference)",
         choices=("input", "openfast"),
+        kernel="enum",
+        kernel_values={"input": RATE_INPUT, "openfast": RATE_OPENFAST},
     )
     kinematics: str = param(
-        "linear", doc="3/4-chord angle: 'linear', 'openfast' or 'openfast-driver'", choices=tuple(KINEMATICS)
+        "linear",
+        doc="3/4-chord angle: 'linear', 'openfast' or 'openfast-driver'",
+        choices=tuple(KINEMATICS),
+        kernel="enum",
+        kernel_name="kin",
+        kernel_values=KINEMATICS,
     )
-    d34: float = param(0.5, "chords", "distance from the aerodynamic centre to the 3/4-chord point", lo=0.25, hi=1.0)
-    openfast_limits: bool = param(False, doc="OpenFAST's T_u clip to [0.001, 50] s", choices=(True, False))
+    d34: float = param(0.5, "chords", "distance from the aerodynamic centre to the 3/4-chord point", lo=0.25, hi=1.0,
+                       kernel="scalar")  # fmt: skip
+    openfast_limits: bool = param(False, doc="OpenFAST's T_u clip to [0.001, 50] s", choices=(True, False),
+                                  kernel="enum", kernel_name="of_limits")  # fmt: skip
     use_cm: bool = param(
-        True, doc="static moment column used (False: C_m from the camber term only)", choices=(True, False)
+        True,
+        doc="static moment column used (False: C_m from the camber term only)",
+        choices=(True, False),
+        kernel="enum",
     )
 
     def check(self) -> None:
@@ -137,28 +161,16 @@ class BoeingVertolParameters(Parameters):
             )
 
 
-class BVKernel(NamedTuple):
-    """Packed parameters (per-Mach stall angles, static tables ``[n_mach, n_alpha]``)."""
-
-    mach_grid: np.ndarray
-    chord: float
-    alpha0: np.ndarray
-    alpha1: np.ndarray
-    alpha2: np.ndarray
-    thickness: float
-    k1_pos: float
-    k1_neg: float
-    clamp: int
-    mach_zero: int
-    rate: int
-    kin: int
-    d34: float
-    of_limits: int
-    use_cm: int
-    alpha_grid: np.ndarray
-    cl: np.ndarray
-    cd: np.ndarray
-    cm: np.ndarray
+#: The packed parameters: the Mach grid and the chord, the fields declared with the parameters (``param(kernel=...)``:
+#: the stall angles per Mach in radians, the constants, the options as codes) and the static tables
+#: ``[n_mach, n_alpha]`` on ``alpha_grid`` [rad].
+BVKernel = kernel_tuple(
+    "BVKernel",
+    BoeingVertolParameters,
+    __name__,
+    before=(("mach_grid", np.ndarray), ("chord", float)),
+    after=(("alpha_grid", np.ndarray), ("cl", np.ndarray), ("cd", np.ndarray), ("cm", np.ndarray)),
+)
 
 
 S_A34, S_ADOT, S_ADOT_M1, S_ACTIVE_L, S_ACTIVE_D, S_FIRST = range(6)
@@ -419,27 +431,10 @@ class BoeingVertol(Model):
         fam = self.family
         if fam is None:
             raise PolarError("boeing-vertol needs a static polar")
-        sched = self.schedule()
-
-        def per_mach(name):
-            return np.array([getattr(q, name) * DEG for q in sched], dtype=float)
-
         return BVKernel(
             mach_grid=self.mach_grid,
             chord=1.0,
-            alpha0=per_mach("alpha0_deg"),
-            alpha1=per_mach("alpha1_deg"),
-            alpha2=per_mach("alpha2_deg"),
-            thickness=p.thickness,
-            k1_pos=p.k1_pos,
-            k1_neg=p.k1_neg,
-            clamp=1 if p.gamma_clamp else 0,
-            mach_zero=1 if p.gamma_mach == "zero" else 0,
-            rate=RATE_OPENFAST if p.rate == "openfast" else RATE_INPUT,
-            kin=KINEMATICS[p.kinematics],
-            d34=p.d34,
-            of_limits=1 if p.openfast_limits else 0,
-            use_cm=1 if p.use_cm else 0,
+            **kernel_values(p, self.schedule()),  # every parameter declared with param(kernel=...)
             alpha_grid=np.ascontiguousarray(fam.alpha_grid, dtype=float),
             cl=fam.table("cl"),
             cd=fam.table("cd"),
