@@ -105,7 +105,8 @@ def test_ua_family_fixed_kernel_values_are_exactly_the_missing_parameters():
 
 
 #: Models whose kernel tuple is generated from their parameter declarations, with the parameters their ``pack``
-#: combines by hand into a derived field (parameter -> kernel field); every other parameter is declared.
+#: combines by hand into a derived field (parameter -> kernel field); every other parameter but the meta-options
+#: (:data:`META`, the Leishman–Beddoes ``profile`` that leishman-crouse inherits) is declared.
 DECLARED_MODELS = {
     "bielawa": {},
     "boeing-vertol": {},
@@ -115,6 +116,7 @@ DECLARED_MODELS = {
     "iag": {},
     "johnson": {"tau_l": "tau", "tau_d": "tau", "tau_m": "tau"},
     "larsen": {},
+    "leishman-crouse": {},
     "sheng": {},
     "snel": {},
     "openfast-steady": {},
@@ -139,7 +141,7 @@ def test_every_parameter_of_a_declared_model_reaches_its_kernel(name):
     derived = DECLARED_MODELS[name]
     decl = kernel_declarations(cls.Parameters)
     declared = {fname for _k, fname, *_ in decl}
-    assert set(cls.Parameters.names()) - declared == set(derived), name
+    assert set(cls.Parameters.names()) - declared - META == set(derived), name
     kernel_names = [k for k, *_ in decl]
     kp_type = type(cls(Polar.from_csv(shipped_data("naca0012_m03_static_polar.csv"))).pack())
     assert len(set(kernel_names)) == len(kernel_names)

@@ -126,6 +126,8 @@ from .base import (
     Y_CN,
     Y_F,
     Model,
+    kernel_declarations,
+    kernel_values,
     param,
 )
 from .beddoes_leishman import (
@@ -159,24 +161,33 @@ class LeishmanCrouseParameters(BeddoesLeishmanParameters):
     """
 
     x_cp_bar: float = param(
-        0.25, "-", "vortex centre-of-pressure amplitude (LC89 Eq. 33: 0.25; LB89 0.20)", lo=0.0, hi=1.0
+        0.25, "-", "vortex centre-of-pressure amplitude (LC89 Eq. 33: 0.25; LB89 0.20)", lo=0.0, hi=1.0, kernel="scalar"
     )
     moment_separation: str = param(
         "max",
         doc="separation point of the moment: 'max' (max(f'', x12), x12 lagged with T_f/2, LC89 Eq. 34) or "
         "'lift' (f'' as for the normal force)",
         choices=("max", "lift"),
+        kernel="enum",
+        kernel_name="moment_max",
+        kernel_values={"max": 1, "lift": 0},
     )
     cmq_slope: str = param(
         "cn_alpha",
         doc="slope in the circulatory pitch-rate moment c27: 'cn_alpha' (-(C_Nalpha/16) q) or '2pi' (-(pi/8) q)",
         choices=("cn_alpha", "2pi"),
+        kernel="enum",
+        kernel_name="cmq_2pi",
+        kernel_values={"cn_alpha": 0, "2pi": 1},
     )
     chord_force: str = param(
         "small-angle",
         doc="potential chord force: 'small-angle' (C_Nalpha (alpha_E - alpha0) alpha_E, LC89 Eq. 29) or 'tan' "
         "(C_Nalpha (alpha_E - alpha0) tan alpha_E, as the discrete model)",
         choices=("small-angle", "tan"),
+        kernel="enum",
+        kernel_name="cc_small_angle",
+        kernel_values={"small-angle": 1, "tan": 0},
     )
 
     #: Options of the discrete model that this state-space model implements, with the values it implements.
@@ -211,16 +222,18 @@ class LeishmanCrouseParameters(BeddoesLeishmanParameters):
                 )
 
 
+#: The kernel fields declared by the state-space model's own parameters (``param(kernel=...)``: its switches, as
+#: codes), not by those it shares with the Leishman–Beddoes model: ``(kernel field, parameter field)``.
+OWN_KERNEL_FIELDS = tuple(
+    (kname, fname)
+    for kname, fname, *_ in kernel_declarations(LeishmanCrouseParameters)
+    if fname not in {f.name for f in fields(BeddoesLeishmanParameters)}
+)
+
 #: Kernel tuple: the Leishman–Beddoes kernel fields (polar tables and parameters, built by the same code) plus
-#: the state-space model's switches.
+#: the state-space model's switches (:data:`OWN_KERNEL_FIELDS`).
 LCKernel = NamedTuple(
-    "LCKernel",
-    [
-        *LBKernel.__annotations__.items(),
-        ("cmq_2pi", int),
-        ("cc_small_angle", int),
-        ("moment_max", int),
-    ],
+    "LCKernel", [*LBKernel.__annotations__.items(), *((kname, int) for kname, _ in OWN_KERNEL_FIELDS)]
 )
 
 # ----------------------------------------------------------------------------- state layout
@@ -778,13 +791,8 @@ class LeishmanCrouse(Model):
             BeddoesLeishmanParameters(**{f.name: getattr(s, f.name) for f in fields(BeddoesLeishmanParameters)})
             for s in self.schedule()
         ]
-        p = self.parameters
-        return LCKernel(
-            **lb.pack()._asdict(),
-            cmq_2pi=1 if p.cmq_slope == "2pi" else 0,
-            cc_small_angle=1 if p.chord_force == "small-angle" else 0,
-            moment_max=1 if p.moment_separation == "max" else 0,
-        )
+        own = kernel_values(self.parameters, self.schedule())  # the switches declared with param(kernel=...)
+        return LCKernel(**lb.pack()._asdict(), **{kname: own[kname] for kname, _ in OWN_KERNEL_FIELDS})
 
     def matrices(self, mach: float, speed: float, chord: float = 1.0, form: str = "ln90"):
         """:func:`attached_matrices` with this model's slope, ``K0`` and constants (polar at ``mach``)."""
