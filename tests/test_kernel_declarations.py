@@ -117,6 +117,7 @@ DECLARED_MODELS = {
     "johnson": {"tau_l": "tau", "tau_d": "tau", "tau_m": "tau"},
     "larsen": {},
     "leishman-crouse": {},
+    "onera": {f"{load}{law}": f"s{law}" for load in "ldm" for law in ("a0", "a2", "r0", "r2", "e2")},
     "sheng": {},
     "snel": {},
     "openfast-steady": {},

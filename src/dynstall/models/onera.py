@@ -64,7 +64,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -72,7 +71,6 @@ from ..numerics import blend_weight, deficiency, jit, lerp, mach_weight, rk4_ste
 from ._rotorcraft import (
     cm_slope,
     lerp_row,
-    per_mach,
     project,
     static_tables,
     table_at,
@@ -95,6 +93,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -111,6 +111,8 @@ N_STATES = S_U0 + 7
 (Y_CGAMMA, Y_C2L, Y_C2D, Y_C2M, Y_ALPHA_D, Y_REGIME) = range(6, 12)
 DIAGNOSTICS = ("c_gamma", "c2_l", "c2_d", "c2_m", "alpha_d", "regime")
 VARIANT_CLASSICAL, VARIANT_EDLIN, VARIANT_BH = 0, 1, 2
+#: Codes of the stall forcing (``forcing``) in the kernel tuple.
+FORCING = {"alpha_rate": 0, "dDeltaC": 1}
 #: Clamp of DeltaC_L^2 in the coefficient laws (``|DeltaC_L| = 3`` is met only far beyond stall with clin = linear;
 #: beyond it the laws would make the system too stiff to integrate with fixed steps).
 DC2_MAX = 9.0
@@ -121,17 +123,35 @@ class OneraAttachedParameters(Parameters):
     """Polar-derived quantities and options shared by the ONERA-family models."""
 
     cl_alpha: float = param(
-        2.0 * math.pi, "1/rad", "lift slope a0 of the linear extension C_Llin", lo=0.0, lo_open=True
+        2.0 * math.pi,
+        "1/rad",
+        "lift slope a0 of the linear extension C_Llin",
+        lo=0.0,
+        lo_open=True,
+        kernel="per_mach",
+        kernel_name="a0",
     )
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0)
-    cd_lin: float = param(0.008, "-", "drag of the linear (attached) part C_Dlin = minimum table drag", lo=-0.1, hi=1.0)
-    cm0: float = param(0.0, "-", "moment at zero lift C_M0", lo=-1.0, hi=1.0)
-    cm_alpha: float = param(0.0, "1/rad", "moment slope of the linear extension C_Mlin", lo=-5.0, hi=5.0)
+    alpha0_deg: float = param(0.0, "deg", "zero-lift angle", lo=-30.0, hi=30.0, kernel="per_mach", kernel_name="alpha0")
+    cd_lin: float = param(
+        0.008,
+        "-",
+        "drag of the linear (attached) part C_Dlin = minimum table drag",
+        lo=-0.1,
+        hi=1.0,
+        kernel="per_mach",
+    )
+    cm0: float = param(0.0, "-", "moment at zero lift C_M0", lo=-1.0, hi=1.0, kernel="per_mach")
+    cm_alpha: float = param(
+        0.0, "1/rad", "moment slope of the linear extension C_Mlin", lo=-5.0, hi=5.0, kernel="per_mach"
+    )
     clin: str = param(
         "half_sin2",
         doc="linear extension of the lift: 'half_sin2' (a0/2 sin 2(alpha - alpha0), hGAST, bounded over the full "
         "circle) or 'linear' (a0 (alpha - alpha0))",
         choices=("half_sin2", "linear"),
+        kernel="enum",
+        kernel_name="clin_mode",
+        kernel_values={"half_sin2": 0, "linear": 1},
     )
     mach_clamp: float = param(
         0.6,
@@ -139,6 +159,7 @@ class OneraAttachedParameters(Parameters):
         "Mach number above which the attached-flow Mach laws are held (they change sign near 0.7)",
         lo=0.0,
         hi=0.8,
+        kernel="scalar",
     )
     static_from_deg: float = param(
         60.0,
@@ -147,9 +168,18 @@ class OneraAttachedParameters(Parameters):
         lo=0.0,
         lo_open=True,
         hi=180.0,
+        kernel="scalar",
+        kernel_name="static_from",
     )
     static_beyond_deg: float = param(
-        90.0, "deg", "|alpha - alpha0| beyond which the loads are the static polar's", lo=0.0, lo_open=True, hi=180.0
+        90.0,
+        "deg",
+        "|alpha - alpha0| beyond which the loads are the static polar's",
+        lo=0.0,
+        lo_open=True,
+        hi=180.0,
+        kernel="scalar",
+        kernel_name="static_beyond",
     )
 
     def check(self) -> None:
@@ -166,6 +196,7 @@ class OneraAttachedParameters(Parameters):
         doc="normal velocity W0 = W alpha instead of W sin(alpha) (the reduced-time small-angle form of "
         "``docs/theory/onera.md``, as in its reference computation)",
         choices=(True, False),
+        kernel="enum",
     )
 
 
@@ -181,6 +212,8 @@ class OneraParameters(OneraAttachedParameters):
         "alpha_rate",
         doc="stall forcing: 'alpha_rate' (Tran-Petot e alpha') or 'dDeltaC' (Peters 1985 e DeltaC')",
         choices=("alpha_rate", "dDeltaC"),
+        kernel="enum",
+        kernel_values=FORCING,
     )
     la0: float = param(0.30, "-", "lift stall damping a0 (a = a0 + a2 DeltaC_L^2)", lo=0.0)
     la2: float = param(0.20, "-", "lift stall damping a2", lo=0.0)
@@ -199,49 +232,51 @@ class OneraParameters(OneraAttachedParameters):
     me2: float = param(1.425, "-", "moment stall forcing e2", lo=-20.0, hi=20.0)
 
 
-class OneraKernel(NamedTuple):
-    """Packed parameters of the ONERA-family kernel (radians, SI; per-Mach arrays over ``mach_grid``)."""
-
-    mach_grid: np.ndarray
-    chord: float
-    variant: int
-    alpha_grid: np.ndarray
-    cl_tab: np.ndarray
-    cd_tab: np.ndarray
-    cm_tab: np.ndarray
-    f_tab: np.ndarray
-    a0: np.ndarray
-    alpha0: np.ndarray
-    cd_lin: np.ndarray
-    cm0: np.ndarray
-    cm_alpha: np.ndarray
-    clin_mode: int
-    mach_clamp: float
-    small_angle: int
-    static_from: float
-    static_beyond: float
-    forcing: int
-    # stall laws (classical) or constants (EDlin: a, r, e in the *0 slots, *2 slots zero): rows L, D, M
-    sa0: np.ndarray
-    sa2: np.ndarray
-    sr0: np.ndarray
-    sr2: np.ndarray
-    se2: np.ndarray
-    # EDlin / BH lags (semichords)
-    td: float
-    tf: float
-    # BH oscillators: rows L, D, M
-    omega: np.ndarray
-    mu: np.ndarray
-    zamp: np.ndarray
-    beta: np.ndarray
-    zeta: np.ndarray
-    efor: np.ndarray
-    f_on: float
-    f_off: float
-    df_off: float
-    z_clip: float
-    rate_max: float
+#: Packed parameters of the ONERA-family kernel (radians, SI; per-Mach arrays over ``mach_grid``), one type for
+#: the three variants (one compilation): the Mach grid, chord, variant code and static tables, the fields declared
+#: with the shared parameters (:class:`OneraAttachedParameters`, ``param(kernel=...)``: the linear-extension
+#: quantities per Mach, the options as codes, the angles in radians), then the variant fields (the variant's
+#: declared parameters and its rows L, D, M; :func:`variant_placeholders` for those a variant has not) and the
+#: eigenvalue bound ``rate_max`` (:meth:`Onera._rate_max`).
+OneraKernel = kernel_tuple(
+    "OneraKernel",
+    OneraAttachedParameters,
+    __name__,
+    before=(
+        ("mach_grid", np.ndarray),
+        ("chord", float),
+        ("variant", int),
+        ("alpha_grid", np.ndarray),
+        ("cl_tab", np.ndarray),
+        ("cd_tab", np.ndarray),
+        ("cm_tab", np.ndarray),
+        ("f_tab", np.ndarray),
+    ),
+    after=(
+        ("forcing", int),
+        # stall laws (classical) or constants (EDlin: a, r, e in the *0 slots, *2 slots zero): rows L, D, M
+        ("sa0", np.ndarray),
+        ("sa2", np.ndarray),
+        ("sr0", np.ndarray),
+        ("sr2", np.ndarray),
+        ("se2", np.ndarray),
+        # EDlin / BH lags (semichords)
+        ("td", float),
+        ("tf", float),
+        # BH oscillators: rows L, D, M
+        ("omega", np.ndarray),
+        ("mu", np.ndarray),
+        ("zamp", np.ndarray),
+        ("beta", np.ndarray),
+        ("zeta", np.ndarray),
+        ("efor", np.ndarray),
+        ("f_on", float),
+        ("f_off", float),
+        ("df_off", float),
+        ("z_clip", float),
+        ("rate_max", float),
+    ),
+)
 
 
 @jit
@@ -588,9 +623,15 @@ def onera_switch(kp, x, u):
 
 
 def variant_placeholders(**values) -> dict:
-    """Kernel fields of the EDlin/BH parts with neutral values, updated with ``values``."""
+    """The variant fields of the kernel tuple with neutral values (no stall-law rows, EDlin/BH lags and
+    oscillators), updated with ``values``."""
     z = np.zeros(3)
     out = dict(
+        sa0=z,
+        sa2=z,
+        sr0=np.ones(3),
+        sr2=z,
+        se2=z,
         td=1.0,
         tf=1.0,
         omega=z,
@@ -656,31 +697,26 @@ class Onera(Model):
             cm_alpha=cm_slope(polar),
         )
 
-    def _stall_rows(self):
-        """Stall-part coefficient rows (a0, a2, r0, r2, e2) for L, D, M."""
+    def _variant_fields(self) -> dict:
+        """Variant fields of the kernel tuple that ``pack`` combines by hand from several parameters: the rows L, D, M
+        of the stall laws (a0, a2, r0, r2, e2)."""
         p = self.parameters
-        return (
-            np.array([p.la0, p.da0, p.ma0]),
-            np.array([p.la2, p.da2, p.ma2]),
-            np.array([p.lr0, p.dr0, p.mr0]),
-            np.array([p.lr2, p.dr2, p.mr2]),
-            np.array([p.le2, p.de2, p.me2]),
+        return dict(
+            sa0=np.array([p.la0, p.da0, p.ma0]),
+            sa2=np.array([p.la2, p.da2, p.ma2]),
+            sr0=np.array([p.lr0, p.dr0, p.mr0]),
+            sr2=np.array([p.lr2, p.dr2, p.mr2]),
+            se2=np.array([p.le2, p.de2, p.me2]),
         )
 
-    def _variant_fields(self) -> dict:
-        """Kernel fields specific to the variant (EDlin/BH lags and oscillators)."""
-        return variant_placeholders(forcing=0 if self.parameters.forcing == "alpha_rate" else 1)
-
     def pack(self) -> OneraKernel:
-        p = self.parameters
-        sched = self.schedule()
         if self.family is None:
             from ..errors import PolarError
 
             raise PolarError(f"{self.name} needs a static polar (its loads are built on the static tables)")
         tabs = static_tables(self.family)
-        sa0, sa2, sr0, sr2, se2 = self._stall_rows()
-        fields = self._variant_fields()
+        # every parameter declared with param(kernel=...), then the variant's rows; neutral values for the rest
+        fields = variant_placeholders(**kernel_values(self.parameters, self.schedule()), **self._variant_fields())
         return OneraKernel(
             mach_grid=self.mach_grid,
             chord=1.0,
@@ -690,26 +726,11 @@ class Onera(Model):
             cd_tab=tabs["cd"],
             cm_tab=tabs["cm"],
             f_tab=tabs["f_st"],
-            a0=per_mach(sched, "cl_alpha"),
-            alpha0=per_mach(sched, "alpha0_deg", DEG),
-            cd_lin=per_mach(sched, "cd_lin"),
-            cm0=per_mach(sched, "cm0"),
-            cm_alpha=per_mach(sched, "cm_alpha"),
-            clin_mode=0 if p.clin == "half_sin2" else 1,
-            mach_clamp=p.mach_clamp,
-            small_angle=1 if p.small_angle else 0,
-            static_from=p.static_from_deg * DEG,
-            static_beyond=p.static_beyond_deg * DEG,
-            sa0=sa0,
-            sa2=sa2,
-            sr0=sr0,
-            sr2=sr2,
-            se2=se2,
             **fields,
-            rate_max=self._rate_max(sa0, sa2, sr0, sr2, fields),
+            rate_max=self._rate_max(fields),
         )
 
-    def _rate_max(self, sa0, sa2, sr0, sr2, fields) -> float:
+    def _rate_max(self, fields: dict) -> float:
         """Bound on the largest eigenvalue modulus of the state equations, per semichord of travel.
 
         For ``z'' + a z' + r z``: ``|lambda| <= a + sqrt(r)``; classical laws at ``DeltaC_L^2 = DC2_MAX``; EDlin with
@@ -718,6 +739,7 @@ class Onera(Model):
         step is cut into sub-steps of at most ``2/rate_max`` semichords.
         """
         lam = 0.17  # attached lag lambda (its largest value, M = 0)
+        sa0, sa2, sr0, sr2 = fields["sa0"], fields["sa2"], fields["sr0"], fields["sr2"]
         if self.variant == VARIANT_CLASSICAL:
             a = sa0 + sa2 * DC2_MAX
             root = sr0 + sr2 * DC2_MAX

@@ -57,7 +57,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .base import param
-from .onera import VARIANT_BH, Onera, OneraAttachedParameters, variant_placeholders
+from .onera import VARIANT_BH, Onera, OneraAttachedParameters
 
 #: Fitted defaults (tools/fit_rotorcraft.py; data/parameters/onera_bh_naca0012_fit.toml holds the provenance).
 FIT = dict(
@@ -163,17 +163,13 @@ class OneraBH(Onera):
     Parameters = OneraBHParameters
     variant = VARIANT_BH
 
-    def _stall_rows(self):
-        z = np.zeros(3)
-        return z, z, np.ones(3), z, z
-
     def _variant_fields(self) -> dict:
         p = self.parameters
 
         def row(what):
             return np.array([getattr(p, f"{what}_{x}") for x in "ldm"], dtype=float)
 
-        return variant_placeholders(
+        return dict(
             td=p.tp, tf=p.tf, omega=row("omega"), mu=row("mu"), zamp=row("z"), beta=row("beta"), zeta=row("zeta"),
             efor=row("e"), f_on=p.f_on, f_off=p.f_off, df_off=p.df_off, z_clip=p.z_clip,
         )  # fmt: skip

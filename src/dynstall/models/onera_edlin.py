@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .base import param
-from .onera import VARIANT_EDLIN, Onera, OneraAttachedParameters, variant_placeholders
+from .onera import VARIANT_EDLIN, Onera, OneraAttachedParameters
 
 #: Fitted defaults (tools/fit_rotorcraft.py; data/parameters/onera_edlin_naca0012_fit.toml holds the provenance).
 FIT = dict(
@@ -101,11 +101,15 @@ class OneraEdlin(Onera):
     Parameters = OneraEdlinParameters
     variant = VARIANT_EDLIN
 
-    def _stall_rows(self):
-        p = self.parameters
-        z = np.zeros(3)
-        return np.array([p.a_l, p.a_d, p.a_m]), z, np.array([p.r_l, p.r_d, p.r_m]), z, np.array([p.e_l, p.e_d, p.e_m])
-
     def _variant_fields(self) -> dict:
         p = self.parameters
-        return variant_placeholders(td=p.td, forcing=0 if p.forcing == "alpha_rate" else 1)
+        z = np.zeros(3)
+        return dict(
+            sa0=np.array([p.a_l, p.a_d, p.a_m]),
+            sa2=z,
+            sr0=np.array([p.r_l, p.r_d, p.r_m]),
+            sr2=z,
+            se2=np.array([p.e_l, p.e_d, p.e_m]),
+            td=p.td,
+            forcing=0 if p.forcing == "alpha_rate" else 1,
+        )
