@@ -104,6 +104,9 @@ def test_ua_family_fixed_kernel_values_are_exactly_the_missing_parameters():
         Parameters = HGMParameters
 
 
+#: onera-bh's oscillator parameters ``<name>_l, _d, _m`` and the kernel rows L, D, M that ``pack`` makes of them
+OSCILLATOR_ROWS = {"omega": "omega", "mu": "mu", "z": "zamp", "beta": "beta", "zeta": "zeta", "e": "efor"}
+
 #: Models whose kernel tuple is generated from their parameter declarations, with the parameters their ``pack``
 #: combines by hand into a derived field (parameter -> kernel field); every other parameter but the meta-options
 #: (:data:`META`, the Leishman–Beddoes ``profile`` that leishman-crouse inherits) is declared.
@@ -118,6 +121,7 @@ DECLARED_MODELS = {
     "larsen": {},
     "leishman-crouse": {},
     "onera": {f"{load}{law}": f"s{law}" for load in "ldm" for law in ("a0", "a2", "r0", "r2", "e2")},
+    "onera-bh": {f"{osc}_{load}": field for osc, field in OSCILLATOR_ROWS.items() for load in "ldm"},
     "sheng": {},
     "snel": {},
     "openfast-steady": {},

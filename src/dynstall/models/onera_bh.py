@@ -107,12 +107,15 @@ class OneraBHParameters(OneraAttachedParameters):
     ``Z_L 0.3, Z_D 0.15, Z_M 0.08``; ``E_L 2, E_D 1, E_M -0.5``; ``f_on 0.7``.
     """
 
-    tp: float = param(FIT["tp"], "semichords", "pressure lag T_p of the delayed angle alpha_f", lo=0.01, hi=50.0)
-    tf: float = param(FIT["tf"], "semichords", "boundary-layer lag T_f of f''", lo=0.01, hi=50.0)
-    f_on: float = param(0.7, "-", "Hopf switch: separating when f'' < f_on and f'' decreasing", lo=0.0, hi=1.0)
-    f_off: float = param(0.8, "-", "back to reattaching when f'' > f_off", lo=0.0, hi=1.0)
-    df_off: float = param(0.02, "-", "... or when f' - f'' > df_off (f'' rising)", lo=0.0, hi=1.0)
-    z_clip: float = param(3.0, "-", "limit on |z_X| in units of Z_X (bounds the cubic terms)", lo=1.0, hi=20.0)
+    tp: float = param(FIT["tp"], "semichords", "pressure lag T_p of the delayed angle alpha_f", lo=0.01, hi=50.0,
+                      kernel="scalar", kernel_name="td")  # fmt: skip
+    tf: float = param(FIT["tf"], "semichords", "boundary-layer lag T_f of f''", lo=0.01, hi=50.0, kernel="scalar")
+    f_on: float = param(0.7, "-", "Hopf switch: separating when f'' < f_on and f'' decreasing", lo=0.0, hi=1.0,
+                        kernel="scalar")  # fmt: skip
+    f_off: float = param(0.8, "-", "back to reattaching when f'' > f_off", lo=0.0, hi=1.0, kernel="scalar")
+    df_off: float = param(0.02, "-", "... or when f' - f'' > df_off (f'' rising)", lo=0.0, hi=1.0, kernel="scalar")
+    z_clip: float = param(3.0, "-", "limit on |z_X| in units of Z_X (bounds the cubic terms)", lo=1.0, hi=20.0,
+                          kernel="scalar")  # fmt: skip
     omega_l: float = _osc("l", "omega")
     mu_l: float = _osc("l", "mu")
     z_l: float = _osc("l", "z")
@@ -164,12 +167,10 @@ class OneraBH(Onera):
     variant = VARIANT_BH
 
     def _variant_fields(self) -> dict:
+        """The oscillator rows L, D, M (the lags and switch thresholds are declared, ``param(kernel=...)``)."""
         p = self.parameters
 
         def row(what):
             return np.array([getattr(p, f"{what}_{x}") for x in "ldm"], dtype=float)
 
-        return dict(
-            td=p.tp, tf=p.tf, omega=row("omega"), mu=row("mu"), zamp=row("z"), beta=row("beta"), zeta=row("zeta"),
-            efor=row("e"), f_on=p.f_on, f_off=p.f_off, df_off=p.df_off, z_clip=p.z_clip,
-        )  # fmt: skip
+        return dict(omega=row("omega"), mu=row("mu"), zamp=row("z"), beta=row("beta"), zeta=row("zeta"), efor=row("e"))
