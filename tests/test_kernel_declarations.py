@@ -122,6 +122,9 @@ DECLARED_MODELS = {
     "leishman-crouse": {},
     "onera": {f"{load}{law}": f"s{law}" for load in "ldm" for law in ("a0", "a2", "r0", "r2", "e2")},
     "onera-bh": {f"{osc}_{load}": field for osc, field in OSCILLATOR_ROWS.items() for load in "ldm"},
+    "onera-edlin": {
+        f"{law}_{load}": field for law, field in (("a", "sa0"), ("r", "sr0"), ("e", "se2")) for load in "ldm"
+    },
     "sheng": {},
     "snel": {},
     "openfast-steady": {},

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .base import param
-from .onera import VARIANT_EDLIN, Onera, OneraAttachedParameters
+from .onera import FORCING, VARIANT_EDLIN, Onera, OneraAttachedParameters
 
 #: Fitted defaults (tools/fit_rotorcraft.py; data/parameters/onera_edlin_naca0012_fit.toml holds the provenance).
 FIT = dict(
@@ -68,8 +68,11 @@ class OneraEdlinParameters(OneraAttachedParameters):
         doc="stall forcing: 'alpha_rate' (e_X alpha_d', Eq. 2.2 as written; it also acts in attached flow) or "
         "'dDeltaC' (e_X DeltaC_X(alpha_d)', driven by the deficits only)",
         choices=("alpha_rate", "dDeltaC"),
+        kernel="enum",
+        kernel_values=FORCING,
     )
-    td: float = param(FIT["td"], "semichords", "stall-delay time constant T_d of alpha_d (Eq. 2.1)", lo=0.01, hi=50.0)
+    td: float = param(FIT["td"], "semichords", "stall-delay time constant T_d of alpha_d (Eq. 2.1)", lo=0.01, hi=50.0,
+                      kernel="scalar")  # fmt: skip
     a_l: float = param(FIT["a_l"], "-", "lift stall damping a_L (constant)", lo=0.0, hi=20.0)
     r_l: float = param(FIT["r_l"], "-", "lift stall stiffness r_L (constant)", lo=1e-4, hi=20.0)
     e_l: float = param(FIT["e_l"], "-", "lift stall forcing e_L on alpha_d'", lo=-50.0, hi=50.0)
@@ -102,6 +105,8 @@ class OneraEdlin(Onera):
     variant = VARIANT_EDLIN
 
     def _variant_fields(self) -> dict:
+        """The stall-law rows L, D, M: the constants a, r, e in the ``*0`` slots, the ``*2`` slots zero (``td`` and
+        ``forcing`` are declared, ``param(kernel=...)``)."""
         p = self.parameters
         z = np.zeros(3)
         return dict(
@@ -110,6 +115,4 @@ class OneraEdlin(Onera):
             sr0=np.array([p.r_l, p.r_d, p.r_m]),
             sr2=z,
             se2=np.array([p.e_l, p.e_d, p.e_m]),
-            td=p.td,
-            forcing=0 if p.forcing == "alpha_rate" else 1,
         )
