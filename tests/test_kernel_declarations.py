@@ -112,6 +112,8 @@ OSCILLATOR_ROWS = {"omega": "omega", "mu": "mu", "z": "zamp", "beta": "beta", "z
 #: (:data:`META`, the Leishman–Beddoes ``profile`` that leishman-crouse inherits) is declared.
 DECLARED_MODELS = {
     "bielawa": {},
+    "bl-gonzalez": {"ua_cutout_delta_deg": "cutout_blend"},
+    "bl-minnema-pierce": {"ua_cutout_delta_deg": "cutout_blend"},
     "boeing-vertol": {},
     "ericsson": {},
     "gangwani": {f"k{x}_{ph}": f"k{x}" for x in "ac" for ph in ("att", "sep", "ds", "re")},

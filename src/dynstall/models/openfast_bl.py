@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -60,6 +59,8 @@ from .base import (
     Y_F,
     Model,
     Parameters,
+    kernel_tuple,
+    kernel_values,
     param,
 )
 
@@ -79,36 +80,56 @@ class OpenFASTBLParameters(Parameters):
     semichords of travel (``T_p``, ``T_f0``, ``T_V0``, ``T_VL``).
     """
 
-    cn_alpha: float = param(2 * math.pi, "1/rad", "normal-force slope of the polar [C_nalpha]", lo=0.0, lo_open=True)
-    alpha0_deg: float = param(0.0, "deg", "zero-lift angle [alpha0]", lo=-180.0, hi=180.0)
-    cd0: float = param(0.0, "-", "drag at zero lift [Cd0]", lo=-0.5, hi=2.0)
-    cm0: float = param(0.0, "-", "moment at zero lift [Cm0]", lo=-2.0, hi=2.0)
-    cn1: float = param(1.4, "-", "critical C'_n, positive side [Cn1]")
-    cn2: float = param(-1.0, "-", "critical C'_n, negative side [Cn2]")
-    t_f0: float = param(3.0, "semichords", "separation-point lag [T_f0]", lo=0.0, lo_open=True)
-    t_v0: float = param(6.0, "semichords", "vortex-lift decay [T_V0]", lo=0.0, lo_open=True)
-    t_p: float = param(1.7, "semichords", "leading-edge pressure lag [T_p]", lo=0.0, lo_open=True)
-    t_vl: float = param(11.0, "semichords", "vortex travel time over the chord [T_VL]", lo=0.0, lo_open=True)
-    a1: float = param(0.3, "-", "indicial amplitude [A1]", lo=0.0, hi=1.0)
-    a2: float = param(0.7, "-", "indicial amplitude [A2]", lo=0.0, hi=1.0)
-    b1: float = param(0.14, "-", "indicial exponent [b1]", lo=0.0, lo_open=True)
-    b2: float = param(0.53, "-", "indicial exponent [b2]", lo=0.0, lo_open=True)
-    a5: float = param(1.0, "-", "pitch-rate moment amplitude [A5]", lo=0.0)
-    b5: float = param(5.0, "-", "pitch-rate moment exponent [b5]", lo=0.0, lo_open=True)
-    st_sh: float = param(0.19, "-", "Strouhal number of vortex shedding [St_sh]", lo=0.0, lo_open=True)
-    x_cp_bar: float = param(0.2, "-", "vortex centre-of-pressure constant [x_cp_bar]", lo=0.0, hi=1.0)
-    filt_cutoff: float = param(
-        0.5, "-", "reduced-frequency cut-off of the alpha/q/K_q low-pass filter [filtCutOff]", lo=0.0, lo_open=True
+    cn_alpha: float = param(
+        2 * math.pi, "1/rad", "normal-force slope of the polar [C_nalpha]", lo=0.0, lo_open=True, kernel="per_mach"
     )
-    ua_cutout_deg: float = param(45.0, "deg", "|alpha| above which UA is off [UACutout]", lo=0.0, hi=720.0)
+    alpha0_deg: float = param(
+        0.0, "deg", "zero-lift angle [alpha0]", lo=-180.0, hi=180.0, kernel="per_mach", kernel_name="alpha0"
+    )
+    cd0: float = param(0.0, "-", "drag at zero lift [Cd0]", lo=-0.5, hi=2.0, kernel="per_mach")
+    cm0: float = param(0.0, "-", "moment at zero lift [Cm0]", lo=-2.0, hi=2.0, kernel="per_mach")
+    cn1: float = param(1.4, "-", "critical C'_n, positive side [Cn1]", kernel="per_mach")
+    cn2: float = param(-1.0, "-", "critical C'_n, negative side [Cn2]", kernel="per_mach")
+    t_f0: float = param(3.0, "semichords", "separation-point lag [T_f0]", lo=0.0, lo_open=True, kernel="scalar")
+    t_v0: float = param(6.0, "semichords", "vortex-lift decay [T_V0]", lo=0.0, lo_open=True, kernel="scalar")
+    t_p: float = param(1.7, "semichords", "leading-edge pressure lag [T_p]", lo=0.0, lo_open=True, kernel="scalar")
+    t_vl: float = param(
+        11.0, "semichords", "vortex travel time over the chord [T_VL]", lo=0.0, lo_open=True, kernel="scalar"
+    )
+    a1: float = param(0.3, "-", "indicial amplitude [A1]", lo=0.0, hi=1.0, kernel="scalar")
+    a2: float = param(0.7, "-", "indicial amplitude [A2]", lo=0.0, hi=1.0, kernel="scalar")
+    b1: float = param(0.14, "-", "indicial exponent [b1]", lo=0.0, lo_open=True, kernel="scalar")
+    b2: float = param(0.53, "-", "indicial exponent [b2]", lo=0.0, lo_open=True, kernel="scalar")
+    a5: float = param(1.0, "-", "pitch-rate moment amplitude [A5]", lo=0.0, kernel="scalar")
+    b5: float = param(5.0, "-", "pitch-rate moment exponent [b5]", lo=0.0, lo_open=True, kernel="scalar")
+    st_sh: float = param(0.19, "-", "Strouhal number of vortex shedding [St_sh]", lo=0.0, lo_open=True, kernel="scalar")
+    x_cp_bar: float = param(0.2, "-", "vortex centre-of-pressure constant [x_cp_bar]", lo=0.0, hi=1.0, kernel="scalar")
+    filt_cutoff: float = param(
+        0.5,
+        "-",
+        "reduced-frequency cut-off of the alpha/q/K_q low-pass filter [filtCutOff]",
+        lo=0.0,
+        lo_open=True,
+        kernel="scalar",
+    )
+    ua_cutout_deg: float = param(
+        45.0, "deg", "|alpha| above which UA is off [UACutout]", lo=0.0, hi=720.0, kernel="scalar", kernel_name="cutout"
+    )
     ua_cutout_delta_deg: float = param(5.0, "deg", "blend width below UACutout [UACutout_delta]", lo=0.0, hi=720.0)
     shed_effect: bool = param(
         True,
         doc="shed-wake lag states X1..X4 on (False: the wake model supplies them) [ShedEffect]",
         choices=(True, False),
+        kernel="enum",
+        kernel_name="shed",
     )
     speed_of_sound: float = param(
-        340.3, "m/s", "speed of sound, used only when an input row gives no Mach number", lo=1.0, lo_open=True
+        340.3,
+        "m/s",
+        "speed of sound, used only when an input row gives no Mach number",
+        lo=1.0,
+        lo_open=True,
+        kernel="scalar",
     )
 
     def check(self) -> None:
@@ -118,39 +139,23 @@ class OpenFASTBLParameters(Parameters):
             raise ParameterError(f"Cn2 must be less than Cn1 (OpenFAST rule), got cn2 = {self.cn2}, cn1 = {self.cn1}")
 
 
-class OpenFASTBLKernel(NamedTuple):
-    """Packed parameters: polar quantities per Mach (``mach_grid``), static tables ``[n_mach, n_alpha]``."""
-
-    mach_grid: np.ndarray
-    chord: float
-    uamod: int
-    cn_alpha: np.ndarray
-    alpha0: np.ndarray
-    cd0: np.ndarray
-    cm0: np.ndarray
-    cn1: np.ndarray
-    cn2: np.ndarray
-    t_f0: float
-    t_v0: float
-    t_p: float
-    t_vl: float
-    a1: float
-    a2: float
-    b1: float
-    b2: float
-    a5: float
-    b5: float
-    st_sh: float
-    x_cp_bar: float
-    filt_cutoff: float
-    cutout: float
-    cutout_blend: float
-    shed: int
-    speed_of_sound: float
-    alpha_grid: np.ndarray
-    cl_table: np.ndarray
-    cd_table: np.ndarray
-    cm_table: np.ndarray
+#: Packed parameters: the Mach grid, the chord and the UAMod code; the fields declared with the parameters
+#: (``param(kernel=...)``: polar quantities per Mach, time constants, the cut-out angle in radians, the shed-wake
+#: switch as 0/1); the blend start below the cut-out (from two parameters) and the static tables
+#: ``[n_mach, n_alpha]``.
+OpenFASTBLKernel = kernel_tuple(
+    "OpenFASTBLKernel",
+    OpenFASTBLParameters,
+    __name__,
+    before=(("mach_grid", np.ndarray), ("chord", float), ("uamod", int)),
+    after=(
+        ("cutout_blend", float),
+        ("alpha_grid", np.ndarray),
+        ("cl_table", np.ndarray),
+        ("cd_table", np.ndarray),
+        ("cm_table", np.ndarray),
+    ),
+)
 
 
 # ------------------------------------------------------------------------ state layout (OpenFAST xd names)
@@ -721,42 +726,16 @@ class _OpenFASTBL(Model):
 
     def pack(self) -> OpenFASTBLKernel:
         p = self.parameters
-        sched = self.schedule()
         fam = self.family
         if fam is None:
             raise PolarError(f"{self.name} needs a static polar (its tables are looked up every step)")
-
-        def per_mach(name, scale=1.0):
-            return np.array([getattr(q, name) * scale for q in sched], dtype=float)
-
         cutout = p.ua_cutout_deg * DEG
         return OpenFASTBLKernel(
             mach_grid=self.mach_grid,
             chord=1.0,
             uamod=self.uamod,
-            cn_alpha=per_mach("cn_alpha"),
-            alpha0=per_mach("alpha0_deg", DEG),
-            cd0=per_mach("cd0"),
-            cm0=per_mach("cm0"),
-            cn1=per_mach("cn1"),
-            cn2=per_mach("cn2"),
-            t_f0=p.t_f0,
-            t_v0=p.t_v0,
-            t_p=p.t_p,
-            t_vl=p.t_vl,
-            a1=p.a1,
-            a2=p.a2,
-            b1=p.b1,
-            b2=p.b2,
-            a5=p.a5,
-            b5=p.b5,
-            st_sh=p.st_sh,
-            x_cp_bar=p.x_cp_bar,
-            filt_cutoff=p.filt_cutoff,
-            cutout=cutout,
+            **kernel_values(p, self.schedule()),
             cutout_blend=max(0.0, abs(cutout) - abs(p.ua_cutout_delta_deg * DEG)),
-            shed=1 if p.shed_effect else 0,
-            speed_of_sound=p.speed_of_sound,
             alpha_grid=np.ascontiguousarray(fam.alpha_grid, dtype=float),
             cl_table=fam.table("cl"),
             cd_table=fam.table("cd"),
