@@ -43,20 +43,22 @@ def static_tables(family) -> dict:
     return out
 
 
-#: The leading kernel fields of a model that reads the static tables of its polar family (``before=`` of
-#: :func:`~dynstall.models.base.kernel_tuple`): the Mach grid, the chord, the common angle grid [rad], the
-#: ``C_L, C_D, C_M`` tables and the Kirchhoff separation point of ``C_N`` (``[n_mach, n_alpha]``) and ``C_D0`` per
-#: Mach; :func:`static_table_values` gives their values.
-STATIC_TABLE_FIELDS = (
+#: The first kernel fields of a model that reads the static tables of its polar family (``before=`` of
+#: :func:`~dynstall.models.base.kernel_tuple`): the Mach grid, the chord, the common angle grid [rad] and the
+#: ``C_L, C_D, C_M`` tables (``[n_mach, n_alpha]``).
+TABLE_FIELDS = (
     ("mach_grid", np.ndarray),
     ("chord", float),
     ("alpha_grid", np.ndarray),
     ("cl_tab", np.ndarray),
     ("cd_tab", np.ndarray),
     ("cm_tab", np.ndarray),
-    ("f_tab", np.ndarray),
-    ("cd0", np.ndarray),
 )
+
+#: :data:`TABLE_FIELDS`, then the Kirchhoff separation point of ``C_N`` (``[n_mach, n_alpha]``) and ``C_D0`` per
+#: Mach: the tables of the synthesized-data and Beddoes-front-end models; :func:`static_table_values` gives their
+#: values.
+STATIC_TABLE_FIELDS = (*TABLE_FIELDS, ("f_tab", np.ndarray), ("cd0", np.ndarray))
 
 
 def static_table_values(model, why: str = "") -> dict:

@@ -48,7 +48,7 @@ import numpy as np
 
 from ..errors import PolarError
 from ..numerics import clip, deficiency, jit, lerp, mach_weight
-from ._rotorcraft import project, table_at
+from ._rotorcraft import TABLE_FIELDS, project, table_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -128,12 +128,7 @@ GKKernel = kernel_tuple(
     GomanKhrabrovParameters,
     __name__,
     before=(
-        ("mach_grid", np.ndarray),
-        ("chord", float),
-        ("alpha_grid", np.ndarray),
-        ("cl_tab", np.ndarray),
-        ("cd_tab", np.ndarray),
-        ("cm_tab", np.ndarray),
+        *TABLE_FIELDS,
         ("cc_tab", np.ndarray),
         ("x0_tab", np.ndarray),
         ("att_tab", np.ndarray),

@@ -47,7 +47,7 @@ import numpy as np
 
 from ..errors import ParameterError, PolarError
 from ..numerics import jit, lerp, mach_weight, wrap_pi
-from ._rotorcraft import project, rk4_input_step, table_at
+from ._rotorcraft import TABLE_FIELDS, project, rk4_input_step, table_at
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -141,12 +141,7 @@ LarsenKernel = kernel_tuple(
     LarsenParameters,
     __name__,
     before=(
-        ("mach_grid", np.ndarray),
-        ("chord", float),
-        ("alpha_grid", np.ndarray),
-        ("cl_tab", np.ndarray),
-        ("cd_tab", np.ndarray),
-        ("cm_tab", np.ndarray),
+        *TABLE_FIELDS,
         ("theta_tab", np.ndarray),
         ("cd0", np.ndarray),
     ),
