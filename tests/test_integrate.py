@@ -9,7 +9,7 @@ import pytest
 from dynstall import SinusoidalPitch, simulate
 from dynstall.errors import SimulationError
 from dynstall.integrate import HybridSystem, input_at, integrate_model, solve
-from dynstall.numerics import rk4_step
+from dynstall.numerics import RK4_OPENFAST, RK4_TEXTBOOK, rk4_stages, rk4_step
 from dynstall.simulate import build_model, inputs_from_kinematics
 
 
@@ -218,3 +218,52 @@ def test_rk4_step_integrates_an_input_linear_in_time_exactly_and_converges_at_fo
             rk4_step(_linear_rhs, np.array([lam]), x, h, f[0], f[1], f[2], 2)
         errors.append(abs(x[0] - exact(1.0)))
     assert 14.0 < errors[0] / errors[1] < 18.0 and 14.0 < errors[1] / errors[2] < 18.0
+
+
+@numba.njit
+def _row_of(aux, c):
+    """The input row of a stage from ``aux = (f0, fm, f1)`` (a ``stage_input`` of ``rk4_stages``)."""
+    if c == 0.0:
+        return aux[0]
+    if c == 1.0:
+        return aux[2]
+    return aux[1]
+
+
+def _written_out(x, lam, h, f, openfast):
+    """One RK4 step of ``_linear_rhs`` written out in Python, in either operation order (the reference)."""
+
+    def rhs(z, fi):
+        return np.array([lam * z[0] + fi[0], z[0]])
+
+    if openfast:  # OpenFAST UA_RK4: k = h F, x + 0.5 k, x + k, x + (k1 + 2 k2 + 2 k3 + k4) / 6
+        k1 = h * rhs(x, f[0])
+        k2 = h * rhs(x + 0.5 * k1, f[1])
+        k3 = h * rhs(x + 0.5 * k2, f[1])
+        k4 = h * rhs(x + k3, f[2])
+        return x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+    k1 = rhs(x, f[0])
+    k2 = rhs(x + (0.5 * h) * k1, f[1])
+    k3 = rhs(x + (0.5 * h) * k2, f[1])
+    k4 = rhs(x + h * k3, f[2])
+    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@pytest.mark.parametrize("order", [RK4_TEXTBOOK, RK4_OPENFAST])
+def test_rk4_stages_is_the_written_out_step_bit_for_bit_in_both_orders(order):
+    """``rk4_stages`` over offsets of one flat array (state, stage state and stages side by side, as the HGM step
+    keeps them in its state vector) gives the written-out step of its operation order to the last bit, and
+    ``rk4_step`` is its textbook order."""
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        lam, h = rng.uniform(-5.0, 1.0), rng.uniform(0.01, 0.5)
+        x0 = rng.normal(size=2)
+        f = tuple(np.array([v]) for v in rng.normal(size=3))
+        w = np.full(3 + 2 + 4 * 2, np.nan)
+        w[1:3] = x0  # the state at offset 1, the stage state at 3, the stages at 5 .. 12
+        rk4_stages(_linear_rhs, _row_of, np.array([lam]), f, w, 1, w, 3, 5, 2, 2, h, order)
+        assert np.array_equal(w[1:3], _written_out(x0, lam, h, f, order))
+        if order == RK4_TEXTBOOK:
+            x = x0.copy()
+            rk4_step(_linear_rhs, np.array([lam]), x, h, f[0], f[1], f[2], 2)
+            assert np.array_equal(x, w[1:3])

@@ -161,53 +161,108 @@ def mach_weight(grid: np.ndarray, mach: float):
     return i, (mach - grid[i]) / (grid[i + 1] - grid[i])
 
 
-@jit
-def rk4_stage(x, k, h, out, n):
-    """``out[:n] = x[:n] + h k[:n]``: the state of a stage of the classical Runge–Kutta method (:func:`rk4_step`)."""
-    for i in range(n):
-        out[i] = x[i] + h * k[i]
+#: Operation orders of :func:`rk4_stages` (a literal at the call site, folded when the stages are inlined).
+#: ``RK4_TEXTBOOK``: stages ``x + (h/2) k``, ``x + h k`` with ``k = F`` and the update ``x + (h/6)(k1 + 2 k2 + 2 k3 +
+#: k4)`` (Hairer, Nørsett & Wanner 1993, Sec. II.1).  ``RK4_OPENFAST``: OpenFAST UnsteadyAero's ``UA_RK4`` order,
+#: ``k = h F``, stages ``x + 0.5 k``, ``x + k``, the update ``x + (k1 + 2 k2 + 2 k3 + k4)/6``.  The same method; the
+#: two orders round differently (by up to about 1e-12 in a model's outputs), so each caller keeps the order its
+#: outputs were defined with.
+RK4_TEXTBOOK, RK4_OPENFAST = False, True
 
 
-@jit
-def rk4_combine(x, k1, k2, k3, k4, h, n):
-    """``x[:n] += (h / 6) (k1 + 2 k2 + 2 k3 + k4)``: the update of the classical Runge–Kutta method
-    (:func:`rk4_step`)."""
+@jit_inline
+def rk4_stages(rhs, stage_input, p, aux, x, x_off, w, t_off, k_off, n, n_adv, h, openfast_order):
+    """One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place: the one RK4
+    of the package; every compiled caller takes its steps with it (directly or through :func:`rk4_step`).
+
+    Stages (Kutta 1901, "Beitrag zur näherungsweisen Integration totaler Differentialgleichungen", *Z. Math.
+    Phys.* 46; Hairer, Nørsett & Wanner 1993, *Solving Ordinary Differential Equations I*, Sec. II.1, Table 1.2,
+    "the" Runge–Kutta method), with the input ``f`` at the start (``c = 0``), the middle (``c = 1/2``, stages 2
+    and 3) and the end (``c = 1``) of the step::
+
+        k1 = F(x, f(0))    k2 = F(x + h k1 / 2, f(1/2))    k3 = F(x + h k2 / 2, f(1/2))    k4 = F(x + h k3, f(1))
+        x <- x + (h / 6) (k1 + 2 k2 + 2 k3 + k4)
+
+    Offsets into flat arrays, nothing allocated: the state is ``x[x_off : x_off + n]``, the stage state
+    ``w[t_off : t_off + n]`` and the four stage derivatives ``w[k_off + j n : k_off + (j + 1) n]``, ``j = 0..3``
+    (``w`` may be ``x`` itself: the work slots of a model's state vector).  A stage calls
+    ``rhs(p, xs, stage_input(aux, c), dx)``: ``stage_input`` forms the input at fraction ``c`` of the step from
+    the caller's inputs ``aux``, and ``rhs`` writes ``F`` at the stage state ``xs`` into ``dx`` (views of ``w``;
+    ``p``: its constants).  Only the first ``n_adv`` states are updated (the others are the caller's: stored
+    inputs, discrete states).
+
+    ``openfast_order`` picks the operation order (:data:`RK4_TEXTBOOK` or :data:`RK4_OPENFAST`, a literal at the
+    call site):
+
+    * ``RK4_OPENFAST``, OpenFAST UnsteadyAero's ``UA_RK4`` (``modules/aerodyn/src/UnsteadyAero.f90``): ``k = h F``
+      stored, stages ``x + 0.5 k`` and ``x + k``, update ``x + (k1 + 2 k2 + 2 k3 + k4) / 6``.  The HGM family
+      (:func:`dynstall.models.hgm.ua_cont_step`: ``hgm``, ``hgm-vortex``, ``oye``, ``ateflap``, and the RK4 start of its
+      ABM4), for parity with OpenFAST's outputs.
+    * ``RK4_TEXTBOOK``: ``k = F``, stages ``x + (h/2) k`` and ``x + h k``, update ``x + (h/6)(k1 + 2 k2 + 2 k3 +
+      k4)``.  Every caller of :func:`rk4_step` (the rotorcraft models, the section structures of
+      :mod:`dynstall.aeroelastic`), whose outputs are defined with it, as is :mod:`dynstall.integrate`'s Python twin.
+
+    The four stages run as one loop, so that ``rhs`` (inlined into the loop, as the HGM right-hand side is) is
+    compiled once.  ``rhs`` is called from this loop itself: a helper inlined into the loop that took ``p`` (a
+    kernel tuple of some twenty arrays) would take a reference to each of its arrays at every stage, which made
+    a Larsen step 20 % slower.  Inlined into its callers (:func:`jit_inline`): the offsets, ``n`` and the order are
+    then constants of the caller, folded by LLVM, and ``rhs`` and ``stage_input`` are the caller's own global
+    functions, called (or inlined) directly; a compiled function passed on as an argument to a compiled call would
+    keep its caller out of numba's disk cache (a "dynamic global").
+    """
     for i in range(n):
-        x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        w[t_off + i] = x[x_off + i]
+    for j in range(4):
+        c = 0.0 if j == 0 else (1.0 if j == 3 else 0.5)  # input time fraction of the stage
+        ko = k_off + n * j
+        rhs(p, w[t_off : t_off + n], stage_input(aux, c), w[ko : ko + n])
+        if openfast_order:
+            for i in range(n):
+                w[ko + i] *= h
+                if j < 2:
+                    w[t_off + i] = x[x_off + i] + 0.5 * w[ko + i]
+                elif j == 2:
+                    w[t_off + i] = x[x_off + i] + w[ko + i]
+        elif j < 3:
+            a = h if j == 2 else 0.5 * h
+            for i in range(n):
+                w[t_off + i] = x[x_off + i] + a * w[ko + i]
+    k2, k3, k4 = k_off + n, k_off + 2 * n, k_off + 3 * n
+    if openfast_order:
+        for i in range(n_adv):
+            x[x_off + i] = x[x_off + i] + (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i]) / 6.0
+    else:
+        for i in range(n_adv):
+            x[x_off + i] += (h / 6.0) * (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i])
+
+
+@jit_inline
+def _given_input(aux, c):
+    """The input row of a stage of :func:`rk4_step` (``stage_input`` of :func:`rk4_stages`): ``aux = (f0, fm, f1)``,
+    the rows at the start, the middle and the end of the step."""
+    f0, fm, f1 = aux
+    if c == 0.0:
+        return f0
+    if c == 1.0:
+        return f1
+    return fm
 
 
 @jit_inline
 def rk4_step(deriv, p, x, h, f0, fm, f1, n_adv):
-    """One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place.
+    """One step ``h`` of the classical RK4 for ``x' = F(x, f(t))``, in place, on arrays: :func:`rk4_stages` in the
+    textbook order (:data:`RK4_TEXTBOOK`), its stages in one work array of the step.
 
     ``deriv(p, x, f, dx)`` writes ``F`` into ``dx`` (``p``: its constants); the input ``f`` is ``f0`` at the start
-    of the step, ``fm`` at its middle and ``f1`` at its end.  Stages (Kutta 1901; Hairer, Nørsett & Wanner 1993,
-    *Solving Ordinary Differential Equations I*, Sec. II.1, Table 1.2, "the" Runge–Kutta method)::
-
-        k1 = F(x, f0)    k2 = F(x + h k1 / 2, fm)    k3 = F(x + h k2 / 2, fm)    k4 = F(x + h k3, f1)
-        x <- x + (h / 6) (k1 + 2 k2 + 2 k3 + k4)
-
-    Only the first ``n_adv`` states are updated (the others are the caller's: stored inputs, discrete states).
-    The one compiled RK4 of the package: the rotorcraft models' steps (:mod:`dynstall.models._rotorcraft`,
-    :mod:`dynstall.models.onera`) and the structures of :mod:`dynstall.aeroelastic` take their steps with it.
-    Inlined into its callers (:func:`jit_inline`): ``deriv`` is then the caller's own global function, called
-    directly; a compiled function passed on as an argument to a compiled call would keep its caller out of numba's
-    disk cache (a "dynamic global"), to be compiled again in every process.
+    of the step, ``fm`` at its middle and ``f1`` at its end.  Only the first ``n_adv`` states are updated.  The
+    step of the rotorcraft models (:func:`dynstall.models._rotorcraft.rk4_input_step`: Snel, IAG, Larsen;
+    :mod:`dynstall.models.onera`: the ONERA family's sub-steps) and of the structures of :mod:`dynstall.aeroelastic`
+    (the typical and the elastic section).  Inlined, as :func:`rk4_stages` is, so that ``deriv`` stays the caller's
+    global function.
     """
     n = x.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    deriv(p, x, f0, k1)
-    rk4_stage(x, k1, 0.5 * h, tmp, n)
-    deriv(p, tmp, fm, k2)
-    rk4_stage(x, k2, 0.5 * h, tmp, n)
-    deriv(p, tmp, fm, k3)
-    rk4_stage(x, k3, h, tmp, n)
-    deriv(p, tmp, f1, k4)
-    rk4_combine(x, k1, k2, k3, k4, h, n_adv)
+    w = np.empty(5 * n)  # the stage state, then k1 .. k4
+    rk4_stages(deriv, _given_input, p, (f0, fm, f1), x, 0, w, 0, n, n, n_adv, h, RK4_TEXTBOOK)
 
 
 @jit
