@@ -163,18 +163,20 @@ def fix_inputs(raw, fixed):
 
 
 @jit
-def interp_inputs(a, b, w, out):
-    """Inputs at fraction ``w`` of the step from row ``a`` to row ``b`` (``UA_Input_ExtrapInterp1``).
+def interp_inputs(x, a, b, w, out):
+    """Inputs at fraction ``w`` of the step from the row at offset ``a`` of ``x`` to the row at ``b``, into the
+    row at ``out`` (``UA_Input_ExtrapInterp1``).
 
-    ``U``, ``v_ac`` and ``omega`` linearly; ``alpha`` through ``Angles_ExtrapInterp`` (2 pi unwrapped).
+    ``U``, ``v_ac`` and ``omega`` linearly; ``alpha`` through ``Angles_ExtrapInterp`` (2 pi unwrapped).  Offsets
+    into one array, not views of its rows: a view taken at every stage of a step costs a reference to ``x``.
     """
-    if a[0] == b[0]:
-        out[0] = a[0]
+    if x[a] == x[b]:
+        x[out] = x[a]
     else:
-        b_mod = add_or_sub_2pi(a[0], b[0])
-        out[0] = a[0] + (b_mod - a[0]) * w
+        b_mod = add_or_sub_2pi(x[a], x[b])
+        x[out] = x[a] + (b_mod - x[a]) * w
     for k in range(1, 5):
-        out[k] = (1.0 - w) * a[k] + w * b[k]
+        x[out + k] = (1.0 - w) * x[a + k] + w * x[b + k]
 
 
 @jit

@@ -52,7 +52,7 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import jit, jit_inline, lerp, mach_weight
+from ..numerics import RK4_OPENFAST, jit, jit_inline, lerp, mach_weight, rk4_stages
 from ._openfast import (
     KINEMATICS,
     MAX_TU_OMEGA,
@@ -145,7 +145,7 @@ N_STATE = 43
 W_XIN, W_K1, W_K2, W_K3, W_K4, W_XT, W_XS = 43, 48, 53, 58, 63, 68, 73
 W_RAW, W_FIX, W_RAW1 = 78, 84, 90
 N_TOTAL = 96
-assert (W_K2, W_K3, W_K4) == (W_K1 + NX, W_K1 + 2 * NX, W_K1 + 3 * NX)  # _rk4 indexes the stages so
+assert (W_K2, W_K3, W_K4) == (W_K1 + NX, W_K1 + 2 * NX, W_K1 + 3 * NX)  # rk4_stages indexes the stages so
 DIAGNOSTICS = ("alpha_e", "alpha_34", "x1", "x2", "x3", "x4", "x5", "f_st_e", "weight")
 (Y_ALPHA_E, Y_ALPHA34, Y_X1, Y_X2, Y_X3, Y_X4, Y_X5, Y_FSTE, Y_WEIGHT) = range(6, 15)
 
@@ -270,11 +270,17 @@ def _interp_extrap2(x, x0, x1, y0, y1):
 
 
 @jit_inline
-def cont_rhs(kp, x, fixed, vortex_on, dx):
-    """State derivative at states ``x[0:5]`` and (fixed) inputs ``fixed`` (``UA_CalcContStateDeriv``).
+def cont_rhs(kp, x, st, dx):
+    """State derivative at states ``x[0:5]`` (``UA_CalcContStateDeriv``), with the (fixed) inputs in the slots
+    ``W_FIX`` of the state vector ``st`` and the HGM-vortex feed flag in its slot ``S_VON`` (OpenFAST
+    ``OtherState%VortexOn``, constant over a step).
 
-    ``vortex_on`` is the HGM-vortex feed flag (OpenFAST ``OtherState%VortexOn``), constant over a step.
+    The ``rhs`` of :func:`dynstall.numerics.rk4_stages` (``st``: what :func:`_stage_input` returns), called by its
+    stage loop itself: no helper of its own in between, whose taking the kernel tuple would take a reference to
+    each of its arrays at every stage (a slower step).
     """
+    fixed = st[W_FIX : W_FIX + 6]
+    vortex_on = st[S_VON] > 0.5
     for k in range(NX):
         dx[S_X + k] = 0.0
     im, wm = mach_weight(kp.mach_grid, fixed[5])
@@ -438,40 +444,30 @@ def cont_outputs(kp, x, fixed, t, y):
 
 
 @jit_inline
-def _deriv_at(kp, x, xs_off, raw0, raw1, w, dx_off):
-    """Derivative at the states ``x[xs_off: xs_off + 5]`` and the inputs at fraction ``w`` of the step."""
-    interp_inputs(raw0, raw1, w, x[W_RAW : W_RAW + 6])
-    x[W_RAW + 5] = (1.0 - w) * raw0[5] + w * raw1[5]  # the stage's Mach number (a polar family's tables)
+def _stage_input(x, w):
+    """The inputs at fraction ``w`` of the step, from the rows at its start (``S_RAW``) and its end (``W_RAW1``),
+    into the work slots ``W_RAW``, ``W_FIX`` of the state ``x``; returns ``x`` (the ``stage_input`` of
+    :func:`dynstall.numerics.rk4_stages` in :func:`ua_cont_step` and :func:`_abm4`, read by :func:`cont_rhs`).
+
+    The rows are read at their offsets (:func:`interp_inputs`), not through views of them: the two views taken
+    at every stage (each a reference to ``x``) cost 15 % of the batch HGM step (500 against 423 ns a step).
+    """
+    interp_inputs(x, S_RAW, W_RAW1, w, W_RAW)
+    x[W_RAW + 5] = (1.0 - w) * x[S_RAW + 5] + w * x[W_RAW1 + 5]  # the stage's Mach number (a polar family's tables)
     fix_inputs(x[W_RAW : W_RAW + 6], x[W_FIX : W_FIX + 6])
-    cont_rhs(kp, x[xs_off : xs_off + NX], x[W_FIX : W_FIX + 6], x[S_VON] > 0.5, x[dx_off : dx_off + NX])
+    return x
 
 
 @jit_inline
-def _rk4(kp, x, raw0, raw1, dt):
-    """``UA_RK4``: classical RK4, inputs interpolated to t, t + dt/2, t + dt.
-
-    The four stages run as one loop, so that the right-hand side (inlined) is compiled once; every operation
-    is the one of the written-out stages (``x + 0.5 k1``, ``x + 0.5 k2``, ``x + k3``).
-    """
-    for k in range(NX):
-        x[W_XT + k] = x[S_X + k]
-    for stage in range(4):
-        w = 0.0 if stage == 0 else (1.0 if stage == 3 else 0.5)  # input time fraction of the stage
-        ko = W_K1 + NX * stage  # W_K1 .. W_K4 are consecutive blocks of NX (checked below the layout)
-        _deriv_at(kp, x, W_XT, raw0, raw1, w, ko)
-        for k in range(NX):
-            x[ko + k] *= dt
-            if stage < 2:
-                x[W_XT + k] = x[S_X + k] + 0.5 * x[ko + k]
-            elif stage == 2:
-                x[W_XT + k] = x[S_X + k] + x[ko + k]
-    for k in range(NX):
-        x[S_X + k] = x[S_X + k] + (x[W_K1 + k] + 2.0 * x[W_K2 + k] + 2.0 * x[W_K3 + k] + x[W_K4 + k]) / 6.0
+def _deriv_at(kp, x, xs_off, w, dx_off):
+    """Derivative at the states ``x[xs_off: xs_off + 5]`` and the inputs at fraction ``w`` of the step."""
+    cont_rhs(kp, x[xs_off : xs_off + NX], _stage_input(x, w), x[dx_off : dx_off + NX])
 
 
 @jit
-def _abm4(kp, x, raw0, raw1, dt):
-    """``UA_ABM4``: AB4 predictor and AM4 corrector, RK4 for the first two steps (OpenFAST's history kept)."""
+def _abm4(kp, x, dt):
+    """``UA_ABM4``: AB4 predictor and AM4 corrector, RK4 for the first two steps (OpenFAST's history kept); inputs
+    from the rows ``S_RAW``, ``W_RAW1``."""
     n = x[S_N]
     for k in range(NX):
         x[W_XIN + k] = x[S_X + k]
@@ -480,15 +476,15 @@ def _abm4(kp, x, raw0, raw1, dt):
         x[S_XD2 + k] = x[S_XD1 + k]
     for k in range(NX):
         x[W_XT + k] = x[S_X + k]
-    _deriv_at(kp, x, W_XT, raw0, raw1, 0.0, S_XD1)
+    _deriv_at(kp, x, W_XT, 0.0, S_XD1)
     if n <= 2:
-        _rk4(kp, x, raw0, raw1, dt)
+        rk4_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt, RK4_OPENFAST)  # UA_RK4
     else:
         for k in range(NX):
             x[S_X + k] = x[S_X + k] + dt / 24.0 * (
                 55.0 * x[S_XD1 + k] - 59.0 * x[S_XD2 + k] + 37.0 * x[S_XD3 + k] - 9.0 * x[S_XD4 + k]
             )
-        _deriv_at(kp, x, S_X, raw0, raw1, 1.0, W_K1)
+        _deriv_at(kp, x, S_X, 1.0, W_K1)
         for k in range(NX):
             x[S_X + k] = x[W_XIN + k] + dt / 24.0 * (
                 9.0 * x[W_K1 + k] + 19.0 * x[S_XD1 + k] - 5.0 * x[S_XD2 + k] + 1.0 * x[S_XD3 + k]
@@ -585,9 +581,16 @@ def ua_cont_step(kp, x, u, y):
     if kp.form == FORM_INDICIAL:
         _indicial(kp, x, raw1c, dt)
     elif kp.integ == INTEG_ABM4:
-        _abm4(kp, x, raw0, raw1c, dt)
+        _abm4(kp, x, dt)
     else:
-        _rk4(kp, x, raw0, raw1c, dt)
+        # UA_RK4: the package's one RK4 (dynstall.numerics.rk4_stages) in OpenFAST's operation order (RK4_OPENFAST:
+        # k = dt F, stages x + 0.5 k, x + k, update x + (k1 + 2 k2 + 2 k3 + k4)/6), for parity with OpenFAST's
+        # outputs; inputs interpolated to t, t + dt/2, t + dt from the rows S_RAW, W_RAW1.  Over the slots of the
+        # state vector: the states at S_X, the stage state at W_XT, the stages at W_K1 .. W_K4 (consecutive blocks
+        # of NX, checked below the layout); the offsets and NX are constants, folded into the inlined stage loop.
+        # Called here, not through a helper of its own: every inlined level that takes the kernel tuple takes a
+        # reference to each of its arrays (a slower batch step).
+        rk4_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt, RK4_OPENFAST)
     if kp.shed == 0 or kp.variant == VARIANT_OYE:
         x[S_X] = 0.0
         x[S_X + 1] = 0.0
@@ -644,12 +647,12 @@ def ua_cont_rhs(kp, x, u, dx):
     """Contract ``rhs``: ``dx/dt`` at state ``x`` and input row ``u`` (other state slots get 0)."""
     for i in range(dx.shape[0]):
         dx[i] = 0.0
-    raw = np.empty(6)
-    fixed = np.empty(6)
+    st = x.copy()  # the inputs go to its slots W_RAW, W_FIX (x itself is left as it is)
+    raw = st[W_RAW : W_RAW + 6]
     raw_inputs(kp.kin, kp.chord, u, raw)
     raw[5] = u[U_MACH]
-    fix_inputs(raw, fixed)
-    cont_rhs(kp, x, fixed, x[S_VON] > 0.5, dx)
+    fix_inputs(raw, st[W_FIX : W_FIX + 6])
+    cont_rhs(kp, x, st, dx)
 
 
 @jit
