@@ -89,8 +89,8 @@ PH_ATT, PH_SEP, PH_DS, PH_RE = 0, 1, 2, 3
 class GangwaniParameters(SynthesizedParameters, IndicialParameters):
     """Parameters of the Gangwani-type reconstruction (every phase factor 1: Bielawa's coefficients).
 
-    The indicial constants of the Beddoes front end, Bielawa's parameters (:class:`~dynstall.models.bielawa.
-    SynthesizedParameters`), then the phase logic and the per-phase factors.
+    The indicial constants of the Beddoes front end, Bielawa's parameters
+    (:class:`~dynstall.models.bielawa.SynthesizedParameters`), then the phase logic and the per-phase factors.
     """
 
     k_ds_deg: float = param(30.0, "deg", "dynamic stall angle alpha_ds = alpha_ss + k_ds sqrt(|A|)", lo=0.0, hi=200.0,
@@ -110,7 +110,7 @@ class GangwaniParameters(SynthesizedParameters, IndicialParameters):
 
 #: The packed parameters: the static tables (:data:`~dynstall.models._rotorcraft.STATIC_TABLE_FIELDS`), the fields
 #: declared with the parameters (``param(kernel=...)``), then the zero-lift angle of each polar and the phase
-#: factors by phase (``PH_ATT ... PH_RE``).
+#: factors by phase (``PH_ATT`` to ``PH_RE``).
 GangwaniKernel = kernel_tuple(
     "GangwaniKernel",
     GangwaniParameters,
