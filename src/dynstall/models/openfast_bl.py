@@ -729,13 +729,14 @@ class _OpenFASTBL(Model):
         fam = self.family
         if fam is None:
             raise PolarError(f"{self.name} needs a static polar (its tables are looked up every step)")
-        cutout = p.ua_cutout_deg * DEG
+        declared = kernel_values(p, self.schedule())  # the cut-out angle among them, in radians
         return OpenFASTBLKernel(
             mach_grid=self.mach_grid,
             chord=1.0,
             uamod=self.uamod,
-            **kernel_values(p, self.schedule()),
-            cutout_blend=max(0.0, abs(cutout) - abs(p.ua_cutout_delta_deg * DEG)),
+            **declared,
+            # where the blend into the static polar starts: UACutout - UACutout_delta (OpenFAST's UA_BlendSteady)
+            cutout_blend=max(0.0, abs(declared["cutout"]) - abs(p.ua_cutout_delta_deg * DEG)),
             alpha_grid=np.ascontiguousarray(fam.alpha_grid, dtype=float),
             cl_table=fam.table("cl"),
             cd_table=fam.table("cd"),
