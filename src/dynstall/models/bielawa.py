@@ -221,9 +221,10 @@ def bielawa_loads(kp, alpha, a_rate, b_acc, mach, y):
 
 @jit_inline
 def rate_terms(x, s_adot, s_addot, adot, dt, chord, v):
-    """Bielawa's non-dimensional rates ``(A, B) = (c alpha_dot/(2V), c^2 alpha_ddot/(4V^2))``, ``alpha_ddot`` the
-    backward difference of ``alpha_dot`` over the step (0 at the first row, ``dt <= 0``); the previous
-    ``alpha_dot`` and the estimate are kept at ``x[s_adot]``, ``x[s_addot]``."""
+    """Bielawa's (1975) non-dimensional rates ``(A, B) = (c alpha_dot/(2V), c^2 alpha_ddot/(4V^2))``, ``alpha_ddot``
+    the backward difference of ``alpha_dot`` over the step (0 at the first row, ``dt <= 0``), as the module
+    docstring's "Rates" states them; the previous ``alpha_dot`` and the estimate are kept at ``x[s_adot]``,
+    ``x[s_addot]``."""
     if dt > 0.0:
         x[s_addot] = (adot - x[s_adot]) / dt
     else:
