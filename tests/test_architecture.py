@@ -137,17 +137,7 @@ def test_no_module_level_import_cycles():
 
 #: cycles through imports inside functions that remain today (each one is two modules that should be one, or a
 #: record one of them should hand the other); a new one fails, and so does one that no longer occurs
-KNOWN_LAZY_CYCLES = [
-    # the readers build Polar objects and Polar's constructors call the readers
-    {
-        "dynstall.io",
-        "dynstall.io.c81",
-        "dynstall.io.csv",
-        "dynstall.io.openfast",
-        "dynstall.io.xfoil",
-        "dynstall.polar",
-    },
-]
+KNOWN_LAZY_CYCLES: list[set[str]] = []  # none today
 
 
 def test_import_cycles_through_lazy_imports_are_the_known_ones():

@@ -464,34 +464,56 @@ class Polar:
     @classmethod
     def from_csv(cls, path: str | Path, **kwargs) -> Polar:
         """Read a CSV polar (``alpha_deg, cl, cd, cm``); see :func:`dynstall.io.csv.read_polar_csv`."""
-        from .io.csv import read_polar_csv
+        from .io._csv_format import parse_polar_csv
 
-        return read_polar_csv(path, **kwargs)
+        return _polar_from_columns(parse_polar_csv(path, **kwargs))
 
     @classmethod
     def from_openfast(cls, path: str | Path, table: int = 0) -> Polar:
         """Read table ``table`` of an OpenFAST AirfoilInfo ``.dat`` file."""
-        from .io.openfast import read_airfoil_file
-
-        return read_airfoil_file(path).polars[table]
+        return _read_airfoil_file(path).polars[table]
 
     @classmethod
     def from_xfoil(cls, path: str | Path) -> Polar:
         """Read an XFOIL polar save file."""
-        from .io.xfoil import read_xfoil_polar
+        from .io._xfoil_format import parse_xfoil_polar
 
-        return read_xfoil_polar(path)
+        return _polar_from_columns(parse_xfoil_polar(path))
 
     @classmethod
     def from_file(cls, path: str | Path, **kwargs) -> Polar:
         """Read a polar from any supported file (CSV, OpenFAST ``.dat``, XFOIL; a C81 file gives a
         :class:`PolarFamily`), choosing the reader from the file's content and suffix.
 
-        ``kwargs`` go to :func:`dynstall.io.read_polar` (``angle_unit`` of a CSV table, ``max_mach`` of a C81 file).
+        ``kwargs`` are those of :func:`dynstall.io.read_polar` (``angle_unit`` of a CSV table, ``max_mach`` and
+        ``on_invalid`` of a C81 file).
         """
-        from .io import read_polar
+        from .errors import FileFormatError
+        from .io._c81_format import looks_like_c81, parse_c81
+        from .io._openfast_format import looks_like_openfast
+        from .io._xfoil_format import looks_like_xfoil
 
-        return read_polar(path, **kwargs)
+        angle_unit = kwargs.pop("angle_unit", None)
+        p = Path(path)
+        if not p.is_file():
+            raise FileFormatError(f"polar file not found (looked for '{p}')", path=None)
+        head = p.read_text(errors="replace")[:20000]
+        fmt = None
+        if looks_like_openfast(head):
+            fmt = "an OpenFAST AirfoilInfo file"
+        elif looks_like_xfoil(head):
+            fmt = "an XFOIL polar"
+        elif p.suffix.lower() == ".c81" or looks_like_c81(head):
+            fmt = "a C81 table"
+        if fmt is not None and angle_unit == "rad":
+            raise FileFormatError(f"angle_unit = 'rad' is for CSV tables; {fmt} gives its angles in degrees", path=p)
+        if fmt == "an OpenFAST AirfoilInfo file":
+            return cls.from_openfast(p)
+        if fmt == "an XFOIL polar":
+            return cls.from_xfoil(p)
+        if fmt == "a C81 table":
+            return _c81_family(parse_c81(p), **kwargs)
+        return cls.from_csv(p, angle_unit=angle_unit)
 
     # ------------------------------------------------------------------ basic properties
     @property
@@ -1149,9 +1171,7 @@ class FlapFamily(PolarFamily):
     @classmethod
     def from_openfast(cls, path: str | Path, name: str = "") -> FlapFamily:
         """The tables of an AeroDyn (AirfoilInfo) file, each at the flap angle [deg] of its ``UserProp`` value."""
-        from .io.openfast import read_airfoil_file
-
-        af = read_airfoil_file(path)
+        af = _read_airfoil_file(path)
         props = [t.user_prop for t in af.tables]
         if len(set(props)) != len(props):
             raise PolarError(
@@ -1210,3 +1230,76 @@ class FlapFamily(PolarFamily):
                 f"{what} reaches {math.degrees(b[i]):.4g} deg (sample {i}) but the flap polars of "
                 f"'{self.name}' cover {have}; flap data are not extrapolated (add polars at larger flap angles)"
             )
+
+
+# ---------------------------------------------------------------------------------------------- from files
+# The readers of dynstall.io parse their formats into numbers (the private dynstall.io._*_format modules, which
+# never import this one); the polars are built here, so that the Polar.from_* constructors and the public readers
+# of dynstall.io (which call them) share one definition.
+def _polar_from_columns(columns) -> Polar:
+    """The :class:`Polar` of a table's parsed columns (a ``dynstall.io._records.PolarColumns``), a
+    :class:`PolarError` prefixed with ``columns.where``."""
+    c = columns
+    try:
+        return Polar(
+            c.alpha_deg, c.cl, c.cd, c.cm, mach=c.mach, re=c.re, name=c.name, source=c.source, angle_unit=c.angle_unit
+        )
+    except PolarError as exc:
+        if c.where is None:
+            raise
+        raise PolarError(f"{c.where}: {exc}") from None
+
+
+def _read_airfoil_file(path: str | Path):
+    """An OpenFAST AirfoilInfo file with the :class:`Polar` of each table
+    (:func:`dynstall.io.openfast.read_airfoil_file`)."""
+    from .io._openfast_format import parse_airfoil_file
+
+    return parse_airfoil_file(path, _polar_from_columns)
+
+
+def _c81_polar(tables, mach: float, alpha_deg=None) -> Polar:
+    """The polar of C81 tables at ``mach`` (:meth:`dynstall.io.c81.C81Airfoil.polar`)."""
+    from .io._records import PolarColumns
+
+    if alpha_deg is None:
+        alpha_deg = np.unique(np.concatenate([tables.cl.alpha_deg, tables.cd.alpha_deg, tables.cm.alpha_deg]))
+    m = float(mach)
+    columns = PolarColumns(
+        alpha_deg,
+        tables.cl.at(alpha_deg, m),
+        tables.cd.at(alpha_deg, m),
+        tables.cm.at(alpha_deg, m),
+        mach=m,
+        name=f"{tables.name} M{m:.3g}",
+        source=tables.source,
+        where=f"C81 table '{tables.name}' ({tables.source}) at Mach {m:g}",
+    )
+    return _polar_from_columns(columns)
+
+
+def _c81_family(tables, machs=None, max_mach: float = 0.99, on_invalid: str = "warn") -> PolarFamily:
+    """The polar family of C81 tables, one polar per Mach number (:meth:`dynstall.io.c81.C81Airfoil.to_family`)."""
+    if on_invalid not in ("warn", "raise"):
+        raise ValueError(f"on_invalid must be 'warn' or 'raise', got {on_invalid!r}")
+    explicit = machs is not None
+    if machs is None:
+        machs = [float(m) for m in tables.cl.mach if m <= max_mach]
+        if not machs:
+            raise PolarError(
+                f"C81 table '{tables.name}': no lift-block Mach number <= {max_mach:g} "
+                f"(Mach numbers {tables.cl.mach.tolist()})"
+            )
+    polars, kept = [], []
+    for m in machs:
+        try:
+            polars.append(_c81_polar(tables, m))
+            kept.append(float(m))
+        except PolarError as exc:
+            if explicit or on_invalid == "raise":
+                raise
+            # stacklevel 3: the caller of C81Airfoil.to_family (or of Polar.from_file)
+            warnings.warn(f"left out of the polar family: {exc}", DynstallWarning, stacklevel=3)
+    if not polars:
+        raise PolarError(f"C81 table '{tables.name}': no Mach number gives a usable polar")
+    return PolarFamily(polars, machs=kept, name=tables.name)

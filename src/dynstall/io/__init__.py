@@ -10,8 +10,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import FileFormatError
-
 __all__ = ["read_polar"]
 
 
@@ -22,29 +20,6 @@ def read_polar(path: str | Path, angle_unit: str | None = None, **c81_options):
     are in degrees: ``"rad"`` for them is an error).  ``c81_options`` (``max_mach``, ``on_invalid``) go to
     :meth:`dynstall.io.c81.C81Airfoil.to_family`.
     """
-    from ..polar import Polar  # noqa: F401  (import cycle guard)
-    from .c81 import looks_like_c81, read_c81_family
-    from .csv import read_polar_csv
-    from .openfast import looks_like_openfast, read_airfoil_file
-    from .xfoil import looks_like_xfoil, read_xfoil_polar
+    from ..polar import Polar
 
-    p = Path(path)
-    if not p.is_file():
-        raise FileFormatError(f"polar file not found (looked for '{p}')", path=None)
-    head = p.read_text(errors="replace")[:20000]
-    fmt = None
-    if looks_like_openfast(head):
-        fmt = "an OpenFAST AirfoilInfo file"
-    elif looks_like_xfoil(head):
-        fmt = "an XFOIL polar"
-    elif p.suffix.lower() == ".c81" or looks_like_c81(head):
-        fmt = "a C81 table"
-    if fmt is not None and angle_unit == "rad":
-        raise FileFormatError(f"angle_unit = 'rad' is for CSV tables; {fmt} gives its angles in degrees", path=p)
-    if fmt == "an OpenFAST AirfoilInfo file":
-        return read_airfoil_file(p).polars[0]
-    if fmt == "an XFOIL polar":
-        return read_xfoil_polar(p)
-    if fmt == "a C81 table":
-        return read_c81_family(p, **c81_options)
-    return read_polar_csv(p, angle_unit=angle_unit)
+    return Polar.from_file(path, angle_unit=angle_unit, **c81_options)

@@ -31,58 +31,33 @@ Mach number) in both directions.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError, PolarError
+from ..errors import FileFormatError
+from . import _c81_format
+from ._c81_format import C81Block, looks_like_c81, parse_c81
+
+__all__ = [
+    "BLOCKS",
+    "FIELD",
+    "PER_LINE",
+    "C81Airfoil",
+    "C81Block",
+    "looks_like_c81",
+    "read_c81",
+    "read_c81_family",
+    "write_c81",
+]
 
 #: Width of a C81 field (``F7.0``).
-FIELD = 7
+FIELD = _c81_format.FIELD
 #: Values per C81 line after the first field.
 PER_LINE = 9
 BLOCKS = ("cl", "cd", "cm")
-
-
-@dataclass(frozen=True)
-class C81Block:
-    """One coefficient table of a C81 file.
-
-    Attributes
-    ----------
-    mach : ndarray
-        Mach numbers, strictly increasing [-].
-    alpha_deg : ndarray
-        Angles of attack, strictly increasing [deg].
-    values : ndarray
-        Coefficients, shape ``[n_alpha, n_mach]`` [-].
-    """
-
-    mach: np.ndarray
-    alpha_deg: np.ndarray
-    values: np.ndarray
-
-    def __post_init__(self):
-        mach = np.asarray(self.mach, dtype=float)
-        alpha = np.asarray(self.alpha_deg, dtype=float)
-        values = np.asarray(self.values, dtype=float).reshape(alpha.size, mach.size)
-        object.__setattr__(self, "mach", mach)
-        object.__setattr__(self, "alpha_deg", alpha)
-        object.__setattr__(self, "values", values)
-
-    def at(self, alpha_deg, mach: float) -> np.ndarray:
-        """Bilinear interpolation at ``alpha_deg`` and ``mach`` (end values held on both axes)."""
-        a = np.asarray(alpha_deg, dtype=float)
-        cols = np.array([np.interp(a, self.alpha_deg, self.values[:, j]) for j in range(self.mach.size)])
-        if self.mach.size == 1:
-            return cols[0]
-        m = float(np.clip(mach, self.mach[0], self.mach[-1]))
-        j = int(np.clip(np.searchsorted(self.mach, m) - 1, 0, self.mach.size - 2))
-        w = (m - self.mach[j]) / (self.mach[j + 1] - self.mach[j])
-        return (1.0 - w) * cols[j] + w * cols[j + 1]
 
 
 @dataclass(frozen=True)
@@ -113,23 +88,9 @@ class C81Airfoil:
     def polar(self, mach: float, alpha_deg=None):
         """The static :class:`~dynstall.polar.Polar` at ``mach``, on ``alpha_deg`` (default: union of the blocks'
         angles), each coefficient interpolated linearly in angle and Mach (held beyond the table)."""
-        from ..polar import Polar
+        from ..polar import _c81_polar
 
-        if alpha_deg is None:
-            alpha_deg = np.unique(np.concatenate([self.cl.alpha_deg, self.cd.alpha_deg, self.cm.alpha_deg]))
-        m = float(mach)
-        try:
-            return Polar(
-                alpha_deg,
-                self.cl.at(alpha_deg, m),
-                self.cd.at(alpha_deg, m),
-                self.cm.at(alpha_deg, m),
-                mach=m,
-                name=f"{self.name} M{m:.3g}",
-                source=self.source,
-            )
-        except PolarError as exc:
-            raise PolarError(f"C81 table '{self.name}' ({self.source}) at Mach {m:g}: {exc}") from None
+        return _c81_polar(self, mach, alpha_deg)
 
     def to_family(self, machs=None, max_mach: float = 0.99, on_invalid: str = "warn"):
         """A :class:`~dynstall.polar.PolarFamily`: one polar per Mach number.
@@ -147,33 +108,9 @@ class C81Airfoil:
             naming it and the reason, or raise the :class:`~dynstall.errors.PolarError`.  Explicit ``machs``
             always raise.
         """
-        import warnings
+        from ..polar import _c81_family
 
-        from ..errors import DynstallWarning
-        from ..polar import PolarFamily
-
-        if on_invalid not in ("warn", "raise"):
-            raise ValueError(f"on_invalid must be 'warn' or 'raise', got {on_invalid!r}")
-        explicit = machs is not None
-        if machs is None:
-            machs = [float(m) for m in self.cl.mach if m <= max_mach]
-            if not machs:
-                raise PolarError(
-                    f"C81 table '{self.name}': no lift-block Mach number <= {max_mach:g} "
-                    f"(Mach numbers {self.cl.mach.tolist()})"
-                )
-        polars, kept = [], []
-        for m in machs:
-            try:
-                polars.append(self.polar(m))
-                kept.append(float(m))
-            except PolarError as exc:
-                if explicit or on_invalid == "raise":
-                    raise
-                warnings.warn(f"left out of the polar family: {exc}", DynstallWarning, stacklevel=2)
-        if not polars:
-            raise PolarError(f"C81 table '{self.name}': no Mach number gives a usable polar")
-        return PolarFamily(polars, machs=kept, name=self.name)
+        return _c81_family(self, machs, max_mach, on_invalid)
 
     @classmethod
     def from_family(cls, family, name: str | None = None) -> C81Airfoil:
@@ -285,131 +222,6 @@ class _LoosePolar:
 
 
 # ---------------------------------------------------------------------------------------------- reading
-def looks_like_c81(text: str) -> bool:
-    """True when ``text`` (the start of a file) has a C81 header: a name, six counts, then numeric lines."""
-    lines = [ln for ln in text.splitlines() if ln.strip()]
-    if len(lines) < 3:
-        return False
-    if not _header_candidates(lines[0]):
-        return False
-    try:
-        vals = _values(lines[1][FIELD:]) if len(lines[1]) > FIELD else []
-        _values(lines[2])
-    except ValueError:
-        return False
-    return len(vals) >= 1
-
-
-def _header_candidates(line: str) -> list[tuple[int, ...]]:
-    """Possible readings of the six counts after column 30 (see the module docstring), most standard first."""
-    tail = line[30:].rstrip("\r\n")
-    out: list[tuple[int, ...]] = []
-
-    def add(vals):
-        if len(vals) == 6 and all(v > 0 for v in vals) and tuple(vals) not in out:
-            out.append(tuple(vals))
-
-    for width in (2, 3):
-        fields = [tail[i * width : (i + 1) * width] for i in range(6)]
-        if all(f.strip().isdigit() for f in fields) and not tail[6 * width :].strip():
-            add([int(f) for f in fields])
-    toks = tail.split()
-    if len(toks) == 6 and all(t.isdigit() for t in toks):
-        add([int(t) for t in toks])
-    digits = tail.strip()
-    if digits.isdigit() and 12 <= len(digits) <= 18:
-        for widths in itertools.product((2, 3), repeat=6):
-            if sum(widths) != len(digits):
-                continue
-            pos, vals = 0, []
-            for w in widths:
-                vals.append(int(digits[pos : pos + w]))
-                pos += w
-            add(vals)
-    return out
-
-
-def _values(text: str) -> list[float]:
-    """Numbers of a C81 line: 7-column fields, or whitespace-separated numbers when the fields drift.
-
-    Raises ValueError when neither reading works.
-    """
-    fields = [text[i : i + FIELD].strip() for i in range(0, len(text.rstrip()), FIELD)]
-    try:
-        return [float(f) for f in fields if f]
-    except ValueError:
-        pass
-    return [float(t) for t in text.split()]
-
-
-class _Reader:
-    def __init__(self, path: Path, lines: list[str], offset: int = 0):
-        self.path = path
-        self.lines = lines
-        self.offset = offset  # file line number of lines[0], minus one
-        self.pos = 1  # after the header
-
-    def error(self, message: str, lineno: int) -> FileFormatError:
-        return FileFormatError(message, path=self.path, line=lineno + self.offset)
-
-    def next(self, what: str) -> tuple[int, str]:
-        while self.pos < len(self.lines) and not self.lines[self.pos].strip():
-            self.pos += 1
-        if self.pos >= len(self.lines):
-            raise self.error(f"file ends early: expected {what}", len(self.lines))
-        self.pos += 1
-        return self.pos, self.lines[self.pos - 1].rstrip("\r\n")
-
-    def numbers(self, text: str, lineno: int, what: str) -> list[float]:
-        try:
-            return _values(text)
-        except ValueError:
-            raise self.error(
-                f"non-numeric field in {what}: '{text.strip()[:70]}'; expected 7-column numeric fields (F7.0)",
-                lineno,
-            ) from None
-
-    def block(self, label: str, n_mach: int, n_alpha: int) -> C81Block:
-        lineno0, text = self.next(f"the {label} Mach numbers ({n_mach} values)")
-        machs = self.numbers(text[FIELD:], lineno0, f"the {label} Mach-number line")
-        while len(machs) < n_mach:
-            lineno, text = self.next(f"{n_mach - len(machs)} more {label} Mach numbers")
-            machs += self.numbers(text[FIELD:], lineno, f"a {label} Mach-number continuation line")
-        if len(machs) != n_mach:
-            raise self.error(f"{label} block: {len(machs)} Mach numbers where the header gives {n_mach}", lineno0)
-        m = np.array(machs)
-        if np.any(np.diff(m) <= 0) or np.any(m < 0):
-            raise self.error(
-                f"{label} block: Mach numbers must be non-negative and strictly increasing, got {machs}",
-                lineno0,
-            )
-        alphas, rows = [], []
-        for k in range(n_alpha):
-            lineno, text = self.next(f"{label} row {k + 1} of {n_alpha}")
-            vals = self.numbers(text, lineno, f"{label} row {k + 1}")
-            if not vals:
-                raise self.error(f"{label} row {k + 1} is empty", lineno)
-            row = vals[1:]
-            while len(row) < n_mach:
-                ln2, t2 = self.next(f"the continuation of {label} row {k + 1} ({n_mach - len(row)} more values)")
-                row += self.numbers(t2[FIELD:], ln2, f"a continuation line of {label} row {k + 1}")
-            if len(row) != n_mach:
-                raise self.error(
-                    f"{label} row {k + 1} (alpha {vals[0]:g}) has {len(row)} values for {n_mach} Mach numbers",
-                    lineno,
-                )
-            if alphas and vals[0] <= alphas[-1]:
-                raise self.error(
-                    f"{label} block: angles must be strictly increasing, got {alphas[-1]:g} then {vals[0]:g}",
-                    lineno,
-                )
-            if not all(math.isfinite(v) for v in vals):
-                raise self.error(f"{label} row {k + 1} has a non-finite value", lineno)
-            alphas.append(vals[0])
-            rows.append(row)
-        return C81Block(m, np.array(alphas), np.array(rows))
-
-
 def read_c81(path: str | Path) -> C81Airfoil:
     """Read a C81 airfoil table file.
 
@@ -419,44 +231,7 @@ def read_c81(path: str | Path) -> C81Airfoil:
         Naming the file and line when the header, a block or a row cannot be read (the message of the standard
         ``A30, 6I2`` reading when no reading of the header fits the file).
     """
-    p = Path(path)
-    if not p.is_file():
-        raise FileFormatError(f"C81 file not found (looked for '{p}')")
-    lines = p.read_text(encoding="utf-8-sig", errors="replace").splitlines()
-    first = next((i for i, ln in enumerate(lines) if ln.strip()), None)
-    if first is None:
-        raise FileFormatError("empty C81 file", path=p)
-    lines = lines[first:]
-    cands = _header_candidates(lines[0])
-    if not cands:
-        raise FileFormatError(
-            f"header '{lines[0].rstrip()[:60]}' does not give six positive counts after column 30; expected the "
-            "airfoil name in columns 1-30 then ML NL MD ND MM NM (A30, 6I2)",
-            path=p,
-            line=first + 1,
-        )
-    errors = []
-    for counts in cands:
-        rd = _Reader(p, lines, offset=first)
-        try:
-            blocks = {
-                c: rd.block(c.upper(), counts[2 * i], counts[2 * i + 1]) for i, c in enumerate(("cl", "cd", "cm"))
-            }
-        except FileFormatError as exc:
-            errors.append(exc)
-            continue
-        rest = [i for i in range(rd.pos, len(lines)) if lines[i].strip()]
-        if rest:
-            errors.append(
-                FileFormatError(
-                    f"unexpected data after the CM block: '{lines[rest[0]].strip()[:60]}' (header counts {counts})",
-                    path=p,
-                    line=rest[0] + 1 + first,
-                )
-            )
-            continue
-        return C81Airfoil(name=lines[0][:30].strip(), source=str(p), **blocks)
-    raise errors[0]
+    return parse_c81(path, record=C81Airfoil)
 
 
 def read_c81_family(path: str | Path, **kwargs):
