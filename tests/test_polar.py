@@ -127,6 +127,17 @@ def test_csv_reader_comments_case_and_metadata(tmp_path):
     assert read_polar(f).cn_alpha == pytest.approx(p.cn_alpha)
 
 
+
+def test_read_polar_refuses_an_unknown_option_by_name(tmp_path):
+    """A misspelt option is an error naming it and the options there are, whatever the file's format."""
+    polar, _ = synthetic_polar()
+    f = tmp_path / "p.csv"
+    rows = (f"{a:g},{c:.6f},0.01" for a, c in zip(polar.alpha_deg, polar.cl, strict=True))
+    f.write_text("alpha_deg,cl,cd\n" + "\n".join(rows))
+    for reader in (read_polar, Polar.from_file):
+        with pytest.raises(TypeError, match=r"\['max_mac'\].*angle_unit.*max_mach"):
+            reader(f, max_mac=0.8)
+
 def _write(tmp_path, text, name="bad.csv"):
     f = tmp_path / name
     f.write_text(text)

@@ -494,6 +494,12 @@ class Polar:
         from .io._xfoil_format import looks_like_xfoil
 
         angle_unit = kwargs.pop("angle_unit", None)
+        unknown = sorted(set(kwargs) - {"machs", "max_mach", "on_invalid"})
+        if unknown:
+            raise TypeError(
+                f"unknown option(s) {unknown} for reading a polar file; the options are angle_unit (of a CSV table) "
+                "and machs, max_mach, on_invalid (of a C81 table, see C81Airfoil.to_family)"
+            )
         p = Path(path)
         if not p.is_file():
             raise FileFormatError(f"polar file not found (looked for '{p}')", path=None)
