@@ -127,7 +127,6 @@ def test_csv_reader_comments_case_and_metadata(tmp_path):
     assert read_polar(f).cn_alpha == pytest.approx(p.cn_alpha)
 
 
-
 def test_read_polar_refuses_an_unknown_option_by_name(tmp_path):
     """A misspelt option is an error naming it and the options there are, whatever the file's format."""
     polar, _ = synthetic_polar()
@@ -137,6 +136,7 @@ def test_read_polar_refuses_an_unknown_option_by_name(tmp_path):
     for reader in (read_polar, Polar.from_file):
         with pytest.raises(TypeError, match=r"\['max_mac'\].*angle_unit.*max_mach"):
             reader(f, max_mac=0.8)
+
 
 def _write(tmp_path, text, name="bad.csv"):
     f = tmp_path / name
