@@ -24,6 +24,14 @@ DEG = math.pi / 180.0
 MAX_FLAP_DEG = 90.0
 
 
+def sinusoidal_flap(phase, mean: float, amplitude: float, omega: float):
+    """``beta = mean + amplitude sin(phase)`` [rad] at circular frequency ``omega`` [rad/s]: the deflection, rate
+    and acceleration ``(beta, beta_dot, beta_ddot)``, for numpy arrays (:meth:`SinusoidalFlap.sample_on`) and for
+    the scalars of the compiled input rows alike (:func:`dynstall.kernels.inputs.harmonic_flap` compiles it)."""
+    s = np.sin(phase)
+    return mean + amplitude * s, amplitude * omega * np.cos(phase), -amplitude * omega * omega * s
+
+
 @dataclass(frozen=True)
 class SinusoidalFlap:
     """``beta = mean_deg + amplitude_deg sin(omega t + phase_deg)``.
@@ -71,10 +79,7 @@ class SinusoidalFlap:
             w, phase = 0.0, np.zeros_like(t)
         else:
             raise MotionError("a sinusoidal flap on a motion without a period needs frequency_hz")
-        ph = phase + self.phase_deg * DEG
-        amp = self.amplitude_deg * DEG
-        beta = self.mean_deg * DEG + amp * np.sin(ph)
-        return beta, amp * w * np.cos(ph), -amp * w * w * np.sin(ph)
+        return sinusoidal_flap(phase + self.phase_deg * DEG, self.mean_deg * DEG, self.amplitude_deg * DEG, w)
 
     def describe(self) -> dict:
         return {k: v for k, v in dataclasses.asdict(self).items()}

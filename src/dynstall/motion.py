@@ -132,6 +132,10 @@ class Kinematics:
         return np.diff(self.t)
 
 
+# ----------------------------------------------------------------------------- the formulas of the motions
+# Written once, for numpy arrays (``Motion.sample``) and for the scalars of the compiled input rows alike
+# (:mod:`dynstall.kernels.inputs` compiles these same functions): numpy ufuncs on a float are the functions the
+# compiled code calls, so a row made in the kernel is the sampled row to the last bit.
 def quarter_chord_alpha(theta, theta_dot, speed, chord: float, pitch_axis: float):
     """Angle at the quarter chord of a section pitching about ``pitch_axis`` (fraction of chord from LE).
 
@@ -140,6 +144,35 @@ def quarter_chord_alpha(theta, theta_dot, speed, chord: float, pitch_axis: float
     quarter chord this is ``theta_dot c (1/4 - x_p) / U`` (Theodorsen kinematics, NACA Report 496, 1935).
     """
     return theta + theta_dot * chord * (0.25 - pitch_axis) / np.maximum(speed, 1e-12)
+
+
+def quarter_chord_alpha_rate(theta_dot, theta_ddot, speed, chord: float, pitch_axis: float):
+    """Rate of :func:`quarter_chord_alpha` at constant ``speed``: ``theta_dot + theta_ddot c (1/4 - x_p) / U``."""
+    return theta_dot + theta_ddot * chord * (0.25 - pitch_axis) / speed
+
+
+def harmonic_pitch(phase, mean_deg: float, amplitude_deg: float, omega: float):
+    """``theta = mean + amplitude sin(phase)`` [deg] at circular frequency ``omega`` [rad/s]: the angle, rate and
+    acceleration ``(theta, theta_dot, theta_ddot)`` [rad, rad/s, rad/s^2]."""
+    s = np.sin(phase)
+    theta = (mean_deg + amplitude_deg * s) * DEG
+    theta_dot = amplitude_deg * DEG * omega * np.cos(phase)
+    theta_ddot = -amplitude_deg * DEG * omega * omega * s
+    return theta, theta_dot, theta_ddot
+
+
+def plunge_angle(alpha, alpha_dot, phase, amplitude: float, chord: float, omega: float, speed):
+    """``alpha`` and its rate with the angle ``atan(h_dot / U)`` of a plunge ``h = h0 c sin(phase)`` (positive
+    down; ``amplitude`` ``h0`` in chords) added: ``alpha + atan(h_dot / U)``, ``alpha_dot + (h_ddot / U) /
+    (1 + (h_dot / U)^2)``."""
+    h_dot = amplitude * chord * omega * np.cos(phase)
+    h_ddot = -amplitude * chord * omega * omega * np.sin(phase)
+    return alpha + np.arctan(h_dot / speed), alpha_dot + (h_ddot / speed) / (1.0 + (h_dot / speed) ** 2)
+
+
+def harmonic_mach(phase, mean: float, amplitude: float):
+    """Mach number ``M = mean + amplitude sin(phase)`` of :class:`HarmonicMotion`."""
+    return mean + amplitude * np.sin(phase)
 
 
 def pitching_section(t, theta, theta_dot, speed, mach, chord, pitch_axis, period=None, phase_deg=None) -> Kinematics:
@@ -314,18 +347,13 @@ class SinusoidalPitch(Motion):
         phase = np.arange(n + 1) * (2.0 * math.pi / self.steps_per_cycle)
         w = self.omega
         t = phase / w
-        theta = (self.mean_deg + self.amplitude_deg * np.sin(phase)) * DEG
-        theta_dot = self.amplitude_deg * DEG * w * np.cos(phase)
-        theta_ddot = -self.amplitude_deg * DEG * w * w * np.sin(phase)
+        theta, theta_dot, theta_ddot = harmonic_pitch(phase, self.mean_deg, self.amplitude_deg, w)
         speed = np.full(n + 1, u)
         alpha = quarter_chord_alpha(theta, theta_dot, speed, self.chord_m, self.pitch_axis)
-        alpha_dot = theta_dot + theta_ddot * self.chord_m * (0.25 - self.pitch_axis) / u
+        alpha_dot = quarter_chord_alpha_rate(theta_dot, theta_ddot, u, self.chord_m, self.pitch_axis)
         if self.plunge_amplitude:
             ph = phase + self.plunge_phase_deg * DEG
-            h_dot = self.plunge_amplitude * self.chord_m * w * np.cos(ph)
-            h_ddot = -self.plunge_amplitude * self.chord_m * w * w * np.sin(ph)
-            alpha = alpha + np.arctan(h_dot / u)
-            alpha_dot = alpha_dot + (h_ddot / u) / (1.0 + (h_dot / u) ** 2)
+            alpha, alpha_dot = plunge_angle(alpha, alpha_dot, ph, self.plunge_amplitude, self.chord_m, w, u)
         return Kinematics(
             t=t,
             alpha=alpha,
@@ -513,10 +541,8 @@ class HarmonicMotion(Motion):
         psi = np.arange(n + 1) * (2.0 * math.pi / self.steps_per_cycle)
         t = psi / w
         pa = psi + self.alpha_phase_deg * DEG
-        theta = (self.alpha_mean_deg + self.alpha_amp_deg * np.sin(pa)) * DEG
-        theta_dot = self.alpha_amp_deg * DEG * w * np.cos(pa)
-        pm = psi + self.mach_phase_deg * DEG
-        mach = self.mach_mean + self.mach_amp * np.sin(pm)
+        theta, theta_dot, _ = harmonic_pitch(pa, self.alpha_mean_deg, self.alpha_amp_deg, w)
+        mach = harmonic_mach(psi + self.mach_phase_deg * DEG, self.mach_mean, self.mach_amp)
         speed = mach * self.speed_of_sound
         return pitching_section(
             t,

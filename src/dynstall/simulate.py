@@ -9,7 +9,7 @@ import numpy as np
 from . import _version
 from .checks import input_warnings, warn_all
 from .errors import SimulationError
-from .models.base import U_COLUMNS, Model, ParameterSet
+from .models.base import U_COLUMNS, Model, ParameterSet, reduced_pitch_rate
 from .motion import Kinematics, Motion
 from .registry import build_model, get_model  # noqa: F401 - build_model re-exported (it lived here)
 from .results import Result
@@ -21,12 +21,12 @@ PROGRESS_THRESHOLD = 200_000
 def inputs_from_kinematics(kin: Kinematics) -> np.ndarray:
     """The model input rows ``u`` (columns :data:`dynstall.models.base.U_COLUMNS`) of a motion.
 
-    ``q = pitch_rate c / U`` (the speed is floored at 0.01 m/s), ``q_dot`` by second-order finite
-    differences, ``dt`` from the previous sample (0 in the first row), and, when the motion has a flap, the flap
-    deflection, rate and acceleration (without one the rows stop after ``dt``: the flap is zero).
+    ``q = pitch_rate c / U`` (:func:`dynstall.models.base.reduced_pitch_rate`: the speed floored at 0.01 m/s),
+    ``q_dot`` by second-order finite differences, ``dt`` from the previous sample (0 in the first row), and, when
+    the motion has a flap, the flap deflection, rate and acceleration (without one the rows stop after ``dt``: the
+    flap is zero).
     """
-    speed = np.maximum(kin.speed, 0.01)
-    q = kin.pitch_rate * kin.chord / speed
+    q = reduced_pitch_rate(kin.pitch_rate, kin.chord, kin.speed)
     q_dot = np.gradient(q, kin.t, edge_order=2) if kin.n >= 3 else np.gradient(q, kin.t)
     u = np.empty((kin.n, 7 if kin.flap is None else len(U_COLUMNS)))
     u[:, 0] = kin.alpha

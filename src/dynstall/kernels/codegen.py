@@ -372,7 +372,7 @@ def source_hash(model_cls, kp_type=None, *, batch: bool = True) -> str:
     Those are the files of the model's ``step`` and own ``init`` and of every compiled function they reach,
     :mod:`dynstall.models.base` (its column constants are compiled in), this module (the templates and the
     default init) and, for the batch kernels (``batch``), the module of the kernel tuple ``kp_type`` and the
-    modules of this package that they compile (input rows, borrowing).  numba's own cache only watches the file
+    modules that they compile (input rows, borrowing, the motions' formulas).  numba's own cache only watches the file
     of the cached function, so this hash is what makes a change of a model's code give a fresh kernel instead of
     a stale one.
     """
@@ -382,6 +382,7 @@ def source_hash(model_cls, kp_type=None, *, batch: bool = True) -> str:
     files.add(here / "codegen.py")
     if batch:
         files.update(here / name for name in ("_jitting.py", "inputs.py"))  # what the batch kernels compile
+        files.update(here.parent / name for name in ("motion.py", "flap.py"))  # the motions' formulas the rows use
     if kp_type is not None:
         files.add(Path(sys.modules[kp_type.__module__].__file__))
     files.add(here.parent / "models" / "base.py")

@@ -33,9 +33,8 @@ import math
 import numpy as np
 
 from ..errors import MotionError
-from ..flap import FlappedMotion, SinusoidalFlap
+from ..flap import FlappedMotion, SinusoidalFlap, sinusoidal_flap
 from ..models.base import (
-    SPEED_FLOOR,
     U_ALPHA,
     U_ALPHA_DOT,
     U_DT,
@@ -46,8 +45,19 @@ from ..models.base import (
     U_Q,
     U_Q_DOT,
     U_SPEED,
+    reduced_pitch_rate,
 )
-from ..motion import DEG, HarmonicMotion, SinusoidalPitch, SinusoidalPlunge
+from ..motion import (
+    DEG,
+    HarmonicMotion,
+    SinusoidalPitch,
+    SinusoidalPlunge,
+    harmonic_mach,
+    harmonic_pitch,
+    plunge_angle,
+    quarter_chord_alpha,
+    quarter_chord_alpha_rate,
+)
 from ..numerics import NO_JIT
 from ._jitting import njit_inline, njit_seq
 
@@ -108,43 +118,45 @@ FLAP_NONE, FLAP_PHASE_T, FLAP_PHASE_MOTION = 0, 1, 2
 GEN_SIZE = 24
 
 
+# the formulas of the motions (dynstall.motion, dynstall.flap) and of q (dynstall.models.base), compiled
+_harmonic_pitch = njit_inline(harmonic_pitch)
+_harmonic_mach = njit_inline(harmonic_mach)
+_quarter_chord_alpha = njit_inline(quarter_chord_alpha)
+_quarter_chord_alpha_rate = njit_inline(quarter_chord_alpha_rate)
+_plunge_angle = njit_inline(plunge_angle)
+_reduced_pitch_rate = njit_inline(reduced_pitch_rate)
+_sinusoidal_flap = njit_inline(sinusoidal_flap)
+
+
 @njit_inline
 def harmonic_sample(mp, n, out):
     """Sample ``n`` of a harmonic motion: ``out = (alpha, analytic alpha_dot, q, speed, mach, t)``.
 
-    The operations of ``SinusoidalPitch.sample`` / ``HarmonicMotion.sample`` (:mod:`dynstall.motion`) and of
-    ``inputs_from_kinematics``, in the same order so that the rounding is the same (a rate that crosses zero
+    The functions ``SinusoidalPitch.sample`` / ``HarmonicMotion.sample`` (:mod:`dynstall.motion`) and
+    ``inputs_from_kinematics`` evaluate, compiled (so that the rounding is the same: a rate that crosses zero
     switches the models' time constants, so its sign must not depend on how it was computed):
-    ``theta = (theta0 + theta1 sin(psi + phase)) deg``, Mach ``M0 + M1 sin(psi + phase_M)`` and ``U = M a``
-    (``HarmonicMotion``) or constant (``SinusoidalPitch``), quarter-chord angle ``theta + theta_dot c
-    (1/4 - x_p) / U`` plus the plunge angle ``atan(h_dot / U)``, ``q = theta_dot c / U``.
+    :func:`~dynstall.motion.harmonic_pitch`, Mach :func:`~dynstall.motion.harmonic_mach` and ``U = M a``
+    (``HarmonicMotion``) or constant (``SinusoidalPitch``), :func:`~dynstall.motion.quarter_chord_alpha` and its
+    rate, the plunge angle (:func:`~dynstall.motion.plunge_angle`) and
+    :func:`~dynstall.models.base.reduced_pitch_rate`.
     """
     psi = n * mp[MP_DPSI]
     w = mp[MP_OMEGA]
     c = mp[MP_CHORD]
-    pa = psi + mp[MP_PHA]
-    s = math.sin(pa)
-    theta = (mp[MP_TH0] + mp[MP_TH1] * s) * DEG
-    theta_dot = mp[MP_TH1] * DEG * w * math.cos(pa)
+    theta, theta_dot, theta_ddot = _harmonic_pitch(psi + mp[MP_PHA], mp[MP_TH0], mp[MP_TH1], w)
     if mp[MP_FD] != 0.0:
-        mach = mp[MP_M0] + mp[MP_M1] * math.sin(psi + mp[MP_PHM])
+        mach = _harmonic_mach(psi + mp[MP_PHM], mp[MP_M0], mp[MP_M1])
         speed = mach * mp[MP_SOUND]
     else:
         mach = mp[MP_M0]
         speed = mp[MP_U0]
-    arm = 0.25 - mp[MP_XP]
-    alpha = theta + theta_dot * c * arm / max(speed, 1e-12)
-    theta_ddot = -mp[MP_TH1] * DEG * w * w * s
-    alpha_dot = theta_dot + theta_ddot * c * arm / speed
+    alpha = _quarter_chord_alpha(theta, theta_dot, speed, c, mp[MP_XP])
+    alpha_dot = _quarter_chord_alpha_rate(theta_dot, theta_ddot, speed, c, mp[MP_XP])
     if mp[MP_H0] != 0.0:
-        ph = psi + mp[MP_PHH]
-        h_dot = mp[MP_H0] * c * w * math.cos(ph)
-        h_ddot = -mp[MP_H0] * c * w * w * math.sin(ph)
-        alpha = alpha + math.atan(h_dot / speed)
-        alpha_dot = alpha_dot + (h_ddot / speed) / (1.0 + (h_dot / speed) ** 2)
+        alpha, alpha_dot = _plunge_angle(alpha, alpha_dot, psi + mp[MP_PHH], mp[MP_H0], c, w, speed)
     out[0] = alpha
     out[1] = alpha_dot
-    out[2] = theta_dot * c / max(speed, SPEED_FLOOR)
+    out[2] = _reduced_pitch_rate(theta_dot, c, speed)
     out[3] = speed
     out[4] = mach
     out[5] = psi / w
@@ -244,10 +256,10 @@ def _gradient(g, k, n, n_samples, edge_order, dx, f2):
 def harmonic_flap(fp, n, u):
     """The flap columns of row ``u`` at sample ``n`` from the ``MP_FLAP_*`` columns of the description ``fp``.
 
-    The operations of :meth:`dynstall.flap.SinusoidalFlap.sample` in its order (so that the rounding is the same):
-    phase ``omega_f t`` with ``t = psi / omega`` (the motion's time), or the motion's own phase
-    ``np.radians(np.degrees(psi))``; ``beta = mean + amp sin(ph)``, ``beta_dot = amp omega_f cos(ph)``,
-    ``beta_ddot = -amp omega_f^2 sin(ph)`` with ``ph = phase + phase_flap``.
+    As :meth:`dynstall.flap.SinusoidalFlap.sample` samples it (so that the rounding is the same): phase
+    ``omega_f t`` with ``t = psi / omega`` (the motion's time), or the motion's own phase
+    ``np.radians(np.degrees(psi))``, then :func:`dynstall.flap.sinusoidal_flap` (compiled) at that phase plus the
+    flap's own.
     """
     mode = fp[MP_FLAP_MODE]
     if mode == FLAP_NONE:
@@ -261,12 +273,9 @@ def harmonic_flap(fp, n, u):
         phase = (psi * (180.0 / math.pi)) * (math.pi / 180.0)  # np.radians(np.degrees(psi)), bit for bit
     else:
         phase = w * (psi / fp[MP_OMEGA])
-    ph = phase + fp[MP_FLAP_PHASE]
-    amp = fp[MP_FLAP_AMP]
-    s = math.sin(ph)
-    u[U_FLAP] = fp[MP_FLAP_MEAN] + amp * s
-    u[U_FLAP_DOT] = amp * w * math.cos(ph)
-    u[U_FLAP_DDOT] = -amp * w * w * s
+    u[U_FLAP], u[U_FLAP_DOT], u[U_FLAP_DDOT] = _sinusoidal_flap(
+        phase + fp[MP_FLAP_PHASE], fp[MP_FLAP_MEAN], fp[MP_FLAP_AMP], w
+    )
 
 
 @njit_seq
@@ -432,7 +441,7 @@ def _q_at(alpha, adot, q, speed, mach, have, i, n, n_samples, dt, chord, sound):
     if have & HAVE_Q:
         return _at(q, i, n)
     s, _m = _speed_mach_at(speed, mach, have, i, n, sound)
-    return _alpha_dot_at(alpha, adot, have, i, n, n_samples, dt) * chord / max(s, SPEED_FLOOR)
+    return _reduced_pitch_rate(_alpha_dot_at(alpha, adot, have, i, n, n_samples, dt), chord, s)
 
 
 @njit_inline
@@ -549,7 +558,7 @@ def stepper_rows(u, hist, chord, have, order, sound):
         if not have & HAVE_ADOT:
             row[U_ALPHA_DOT] = backward_rate(row[U_ALPHA], h[H_A1], h[H_A2], dt, h[H_DT1], count, order)
         if not have & HAVE_Q:
-            row[U_Q] = row[U_ALPHA_DOT] * chord[i] / max(row[U_SPEED], SPEED_FLOOR)
+            row[U_Q] = _reduced_pitch_rate(row[U_ALPHA_DOT], chord[i], row[U_SPEED])
         if not have & HAVE_QDOT:
             row[U_Q_DOT] = backward_rate(row[U_Q], h[H_Q1], h[H_Q2], dt, h[H_DT1], count, order)
         h[H_A2] = h[H_A1]

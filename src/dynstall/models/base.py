@@ -94,6 +94,13 @@ _INTERPRETED_INSTEAD_OF_LOADING = [0.0]
 #: Speed below which the non-dimensional rates are formed with this floor [m/s] (U -> 0 guard).
 SPEED_FLOOR = 0.01
 
+
+def reduced_pitch_rate(pitch_rate, chord, speed):
+    """The input column ``q = pitch_rate c / U``, the speed floored at :data:`SPEED_FLOOR` (arrays or floats: the
+    sampled rows and the compiled input rows of :mod:`dynstall.kernels.inputs` use this one function)."""
+    return pitch_rate * chord / np.maximum(speed, SPEED_FLOOR)
+
+
 #: Spellings of one quantity across the models and in OpenFAST's AirfoilInfo files (``T_f0``, ``Cn1``, ...), the
 #: dynstall spelling first.  For each model, the spellings that are not its own field name are accepted as aliases
 #: of the one that is (in case files, ``--set``, ``fit --free``, parameter sets and :meth:`Parameters.replace`), so
