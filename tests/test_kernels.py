@@ -14,7 +14,17 @@ from dynstall import HarmonicMotion, SinusoidalPitch, Tabulated, simulate
 from dynstall.cases import shipped_data
 from dynstall.errors import MotionError, SimulationError
 from dynstall.kernels import Sections, run_batch
-from dynstall.kernels.inputs import GEN_SIZE, HAVE_SPEED, array_row, harmonic_description, harmonic_row
+from dynstall.kernels.inputs import (
+    GEN_SIZE,
+    HAVE_SPEED,
+    MP_DPSI,
+    MP_PHA,
+    MP_PHH,
+    MP_PHM,
+    array_row,
+    harmonic_description,
+    harmonic_row,
+)
 from dynstall.polar import Polar
 from dynstall.registry import MODELS
 from dynstall.simulate import build_model, inputs_from_kinematics
@@ -87,8 +97,23 @@ def test_harmonic_rows_equal_motion_samples(motion):
     for i in range(n):
         harmonic_row(mp, g, i, n, u, tmp)
         rows[i] = u
+    psi = np.arange(n) * mp[MP_DPSI]
+    phases = np.concatenate([psi + mp[MP_PHA], psi + mp[MP_PHM], psi + mp[MP_PHH]])
+    if _numpy_functions_are_the_c_librarys(phases):
+        # both compute the same functions (dynstall.motion, reduced_pitch_rate, numpy.gradient's formula)
+        np.testing.assert_array_equal(rows, expected)
     scale = np.maximum(np.abs(expected).max(axis=0), 1e-300)
     assert np.max(np.abs(rows - expected) / scale) < 1e-11
+
+
+def _numpy_functions_are_the_c_librarys(x) -> bool:
+    """Whether numpy's vectorised sin, cos and arctan give the C library's numbers (which compiled code calls) at
+    the motion's phases ``x``: then a row generated in the kernel must equal the sampled row to the last bit; else
+    (other CPUs, other numpy builds) to rounding."""
+    return all(
+        np.array_equal(f(x), np.array([g(v) for v in x]))
+        for f, g in ((np.sin, math.sin), (np.cos, math.cos), (np.arctan, math.atan))
+    )
 
 
 def test_array_rows_equal_tabulated_inputs():
