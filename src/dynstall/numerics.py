@@ -62,6 +62,16 @@ def jit_llvm_inline(fn):
     return numba.njit(cache=True, nogil=True, forceinline=True)(fn)
 
 
+def inlined(fn):
+    """A copy of the compiled function ``fn`` that numba inlines into its compiled callers (``inline="always"``):
+    its code is compiled as part of each caller, never on its own (so it has no disk cache of its own; the
+    callers' cache keys must follow its source).  ``fn`` itself when it is inlined by numba already or nothing
+    is compiled (``DYNSTALL_NO_JIT``)."""
+    if NO_JIT or getattr(fn, "targetoptions", {}).get("inline") == "always":
+        return fn
+    return numba.njit(nogil=True, inline="always")(fn.py_func)
+
+
 def damped_fixed_point(update, x0: float, *, max_iter: int, tol: float = 1e-13) -> float | None:
     """The fixed point of ``x = update(x)`` by the damped iteration ``x <- (x + update(x))/2``, started at ``x0``:
     the first ``update(x)`` within ``tol`` of ``x``, or ``None`` after ``max_iter`` updates (the steady inflow
