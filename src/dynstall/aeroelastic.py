@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import MotionError, SimulationError
 from .motion import DEG, SPEED_OF_SOUND, Motion, _check_positive, _speed_and_mach
-from .numerics import jit, rk4_step
+from .numerics import interpreted, jit, rk4_step
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import Result
@@ -395,13 +395,27 @@ class CoupledSystem:
         return float(fn(u, self.sec.c))
 
 
+def steady_init(cls):
+    """The model's ``init`` as plain Python (:func:`dynstall.numerics.interpreted`: the same operations, the same
+    numbers), for the few steady states a coupled section starts from: compiling it would compile the model's step
+    on its own, and the coupled loop compiles the step again as part of itself
+    (:func:`dynstall.kernels.codegen.coupled_module`)."""
+    fn = _STEADY_INITS.get(cls)
+    if fn is None:
+        fn = _STEADY_INITS[cls] = interpreted(cls.init)
+    return fn
+
+
+_STEADY_INITS: dict[type, object] = {}
+
+
 def _steady_loads(mdl, sec: TypicalSection, section: _Section) -> np.ndarray:
     """The model's steady output row at the mean angle; sets the section's static equilibrium from it."""
     kp = mdl.kp._replace(chord=float(sec.chord_m))
     x = np.zeros(mdl.n_states)
     y = np.zeros(len(mdl.output_columns))
     rest = np.array([0.0, section.theta_eq, 0.0, 0.0])
-    type(mdl).init(kp, x, section.input_row(rest, np.zeros(2)), y)
+    steady_init(type(mdl))(kp, x, section.input_row(rest, np.zeros(2)), y)
     section.equilibrium(y)
     return y
 
@@ -413,7 +427,7 @@ def _initial(mdl, sec: TypicalSection, section: _Section):
     y = np.zeros(len(mdl.output_columns))
     s0 = np.array([section.h_eq + sec.h_init * sec.chord_m, section.theta_eq + sec.theta_init_deg * DEG, 0.0, 0.0])
     u = section.input_row(s0, np.zeros(2))
-    type(mdl).init(kp, x, u, y)
+    steady_init(type(mdl))(kp, x, u, y)
     acc = section.accelerations(s0, *section.loads(y))
     return s0, kp, x, y, acc
 
@@ -1144,7 +1158,7 @@ def simulate_elastic_section(
     data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
     args = (kp, x, row, y, t, data, 1, t.size)
     loop, engine = _coupled_loop(cls, elastic_advance, elastic_loads_record, engine, args)
-    init = cls.init if engine == "numba" else getattr(cls.init, "py_func", cls.init)
+    init = steady_init(cls)
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
     elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
     init(kp, x, row, y[0])
