@@ -1266,10 +1266,11 @@ def _read_airfoil_file(path: str | Path):
 
 def _c81_polar(tables, mach: float, alpha_deg=None) -> Polar:
     """The polar of C81 tables at ``mach`` (:meth:`dynstall.io.c81.C81Airfoil.polar`)."""
+    from .io._c81_format import block_angles
     from .io._records import PolarColumns
 
     if alpha_deg is None:
-        alpha_deg = np.unique(np.concatenate([tables.cl.alpha_deg, tables.cd.alpha_deg, tables.cm.alpha_deg]))
+        alpha_deg = block_angles(tables)
     m = float(mach)
     columns = PolarColumns(
         alpha_deg,

@@ -60,6 +60,12 @@ class C81Block:
         return (1.0 - w) * cols[j] + w * cols[j + 1]
 
 
+def block_angles(tables) -> np.ndarray:
+    """The union of the angles [deg] of the lift, drag and moment blocks of C81 tables (the angles of the polar at
+    a Mach number, and of the long-form and OpenFAST files written from the tables)."""
+    return np.unique(np.concatenate([tables.cl.alpha_deg, tables.cd.alpha_deg, tables.cm.alpha_deg]))
+
+
 @shown_as("dynstall.io.c81")
 def looks_like_c81(text: str) -> bool:
     """True when ``text`` (the start of a file) has a C81 header: a name, six counts, then numeric lines."""

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError
-from ._records import PolarColumns, shown_as
+from ._records import PolarColumns, is_number, shown_as
 
 _ALPHA_NAMES = ("alpha_deg", "alpha", "aoa", "aoa_deg", "alpha(deg)")
 _ALPHA_RAD_NAMES = ("alpha_rad", "aoa_rad", "alpha(rad)")
@@ -91,7 +91,7 @@ def read_table(path: str | Path, required: tuple[str, ...] = ()) -> tuple[dict[s
             try:
                 rows.append([float(x) for x in fields])
             except ValueError:
-                bad = next(x for x in fields if not _is_float(x))
+                bad = next(x for x in fields if not is_number(x))
                 raise FileFormatError(f"non-numeric value '{bad}'", path=p, line=lineno) from None
             lines.append(lineno)
     if header is None:
@@ -102,14 +102,6 @@ def read_table(path: str | Path, required: tuple[str, ...] = ()) -> tuple[dict[s
     data = np.array(rows, dtype=float).reshape(-1, len(header))
     cols = {h: data[:, j] for j, h in enumerate(header)}
     return cols, meta, lines
-
-
-def _is_float(x: str) -> bool:
-    try:
-        float(x)
-        return True
-    except ValueError:
-        return False
 
 
 def parse_polar_csv(

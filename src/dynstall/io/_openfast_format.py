@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError
-from ._records import PolarColumns, shown_as
+from ._records import PolarColumns, is_number, shown_as
 
 # UA coefficient names of the AirfoilInfo format, in file order (documented in dynstall.io.openfast)
 UA_KEYS = (
@@ -197,7 +197,7 @@ def parse_airfoil_file(path: str | Path, build: Callable[[PolarColumns], object]
     if ncoords > 0 and lines.peek() is not None:
         # Coordinates are either listed here or given by file name; skip numeric coordinate rows.
         first = lines.peek()[1].split()
-        if len(first) >= 2 and all(_isnum(x) for x in first[:2]):
+        if len(first) >= 2 and all(is_number(x) for x in first[:2]):
             for _ in range(ncoords):
                 lines.next("an airfoil coordinate row")
     _keyword(lines, "BL_file", required=False)
@@ -276,11 +276,3 @@ def parse_airfoil_file(path: str | Path, build: Callable[[PolarColumns], object]
         )
         out.tables.append(AirfoilTable(re=re, user_prop=user_prop, include_ua=include_ua, ua=ua, polar=build(columns)))
     return out
-
-
-def _isnum(x: str) -> bool:
-    try:
-        float(x)
-        return True
-    except ValueError:
-        return False

@@ -46,6 +46,15 @@ class PolarColumns:
     where: str | None = None
 
 
+def is_number(text: str) -> bool:
+    """Whether ``text`` reads as a float (``float(text)`` succeeds)."""
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
 def shown_as(module: str) -> Callable[[_T], _T]:
     """Decorator: the class or function is documented, pickled and shown as ``module.<name>``, the public module that
     re-exports it, not as a name of the private module that defines it."""

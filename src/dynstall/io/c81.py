@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import FileFormatError
 from . import _c81_format
-from ._c81_format import C81Block, looks_like_c81, parse_c81
+from ._c81_format import C81Block, block_angles, looks_like_c81, parse_c81
 
 __all__ = [
     "BLOCKS",
@@ -127,7 +127,7 @@ class C81Airfoil:
     def to_long_csv(self, path: str | Path) -> Path:
         """Write the long form ``mach, alpha_deg, cl, cd, cm`` (lift-block Machs, union of the angles)."""
         p = Path(path)
-        alpha = np.unique(np.concatenate([self.cl.alpha_deg, self.cd.alpha_deg, self.cm.alpha_deg]))
+        alpha = block_angles(self)
         lines = [f"# name = {self.name.replace(',', ' ')}", f"# source: {self.source}", "mach,alpha_deg,cl,cd,cm"]
         for m in self.cl.mach:
             cl, cd, cm = (getattr(self, c).at(alpha, m) for c in BLOCKS)
@@ -212,7 +212,7 @@ class _LoosePolar:
     """Duck-typed polar for the OpenFAST writer (no attached-range checks, any Mach)."""
 
     def __init__(self, table: C81Airfoil, mach: float):
-        a = np.unique(np.concatenate([table.cl.alpha_deg, table.cd.alpha_deg, table.cm.alpha_deg]))
+        a = block_angles(table)
         self.alpha_deg = a
         self.alpha = a * math.pi / 180.0
         self.cl, self.cd, self.cm = (getattr(table, c).at(a, mach) for c in BLOCKS)
