@@ -96,8 +96,9 @@ SPEED_FLOOR = 0.01
 
 
 def reduced_pitch_rate(pitch_rate, chord, speed):
-    """The input column ``q = pitch_rate c / U``, the speed floored at :data:`SPEED_FLOOR` (arrays or floats: the
-    sampled rows and the compiled input rows of :mod:`dynstall.kernels.inputs` use this one function)."""
+    """The input column ``q = pitch_rate c / U``, the non-dimensional pitch rate of the indicial formulation
+    (Leishman & Beddoes 1989, JAHS 34(3)), the speed floored at :data:`SPEED_FLOOR` (arrays or floats: the sampled
+    rows and the compiled input rows of :mod:`dynstall.kernels.inputs` use this one function)."""
     return pitch_rate * chord / np.maximum(speed, SPEED_FLOOR)
 
 
