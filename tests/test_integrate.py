@@ -9,7 +9,7 @@ import pytest
 from dynstall import SinusoidalPitch, simulate
 from dynstall.errors import SimulationError
 from dynstall.integrate import HybridSystem, input_at, integrate_model, solve
-from dynstall.numerics import RK4_OPENFAST, RK4_TEXTBOOK, rk4_stages, rk4_step
+from dynstall.numerics import RK4_OPENFAST, RK4_TEXTBOOK, rk4_row_stages, rk4_step, rk4_ua_stages
 from dynstall.simulate import build_model, inputs_from_kinematics
 
 
@@ -222,7 +222,7 @@ def test_rk4_step_integrates_an_input_linear_in_time_exactly_and_converges_at_fo
 
 @numba.njit
 def _row_of(aux, c):
-    """The input row of a stage from ``aux = (f0, fm, f1)`` (a ``stage_input`` of ``rk4_stages``)."""
+    """The input row of a stage from ``aux = (f0, fm, f1)`` (a ``stage_input`` of ``rk4_ua_stages``)."""
     if c == 0.0:
         return aux[0]
     if c == 1.0:
@@ -251,9 +251,10 @@ def _written_out(x, lam, h, f, openfast):
 
 @pytest.mark.parametrize("order", [RK4_TEXTBOOK, RK4_OPENFAST])
 def test_rk4_stages_is_the_written_out_step_bit_for_bit_in_both_orders(order):
-    """``rk4_stages`` over offsets of one flat array (state, stage state and stages side by side, as the HGM step
-    keeps them in its state vector) gives the written-out step of its operation order to the last bit, and
-    ``rk4_step`` is its textbook order."""
+    """The one RK4 in both of its specializations, over offsets of one flat array (state, stage state and stages
+    side by side, as the HGM step keeps them in its state vector), gives the written-out step of its operation
+    order to the last bit: ``rk4_ua_stages`` (OpenFAST's order, inputs from a ``stage_input`` function) and
+    ``rk4_row_stages`` (textbook order, input rows given); ``rk4_step`` is the latter on whole arrays."""
     rng = np.random.default_rng(3)
     for _ in range(50):
         lam, h = rng.uniform(-5.0, 1.0), rng.uniform(0.01, 0.5)
@@ -261,7 +262,10 @@ def test_rk4_stages_is_the_written_out_step_bit_for_bit_in_both_orders(order):
         f = tuple(np.array([v]) for v in rng.normal(size=3))
         w = np.full(3 + 2 + 4 * 2, np.nan)
         w[1:3] = x0  # the state at offset 1, the stage state at 3, the stages at 5 .. 12
-        rk4_stages(_linear_rhs, _row_of, np.array([lam]), f, w, 1, w, 3, 5, 2, 2, h, order)
+        if order == RK4_OPENFAST:
+            rk4_ua_stages(_linear_rhs, _row_of, np.array([lam]), f, w, 1, w, 3, 5, 2, 2, h)
+        else:
+            rk4_row_stages(_linear_rhs, None, np.array([lam]), f, w, 1, w, 3, 5, 2, 2, h)
         assert np.array_equal(w[1:3], _written_out(x0, lam, h, f, order))
         if order == RK4_TEXTBOOK:
             x = x0.copy()

@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import MotionError, SimulationError
 from .motion import DEG, SPEED_OF_SOUND, Motion, _check_positive, _speed_and_mach
-from .numerics import interpreted, jit, rk4_step
+from .numerics import interpreted, jit, jit_inline, rk4_row_stages
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import Result
@@ -432,9 +432,10 @@ def _initial(mdl, sec: TypicalSection, section: _Section):
     return s0, kp, x, y, acc
 
 
-@jit
+@jit_inline
 def _structure_deriv(sp, z, f, out):
-    """``z' = (h_dot, theta_dot, h_dd, theta_dd)`` of the structure alone under the loads ``f = (lift, moment)``."""
+    """``z' = (h_dot, theta_dot, h_dd, theta_dd)`` of the structure alone under the loads ``f = (lift, moment)``;
+    inlined into the RK4 of :func:`typical_advance` (its only caller)."""
     hdd, thdd = section_accelerations(sp, z, f[0], f[1])
     out[0] = z[2]
     out[1] = z[3]
@@ -451,7 +452,7 @@ def _structure_deriv(sp, z, f, out):
 def typical_advance(data, t, n, u):
     """Staggered coupling, structure side (:func:`dynstall.kernels.codegen.coupled_module`): the loads at ``t[n]``
     extrapolated linearly from the last two steps, the structure advanced to ``t[n]`` by RK4
-    (:func:`dynstall.numerics.rk4_step`) with the loads linear over the step, and the model's input row ``u`` from
+    (:data:`dynstall.numerics.rk4_row_stages`) with the loads linear over the step, and the model's input row ``u`` from
     its state and the accelerations at the extrapolated loads.  ``data = (sp, z, f, struct, alpha)``: section
     constants, structural state, loads record (rows ``F_*``), and the records of the state and the angle."""
     sp, z, f = data[0], data[1], data[2]
@@ -459,7 +460,8 @@ def typical_advance(data, t, n, u):
     for i in range(2):
         f[F_NEXT, i] = 2.0 * f[F_NOW, i] - f[F_PREV, i]
         f[F_MID, i] = 0.5 * f[F_NOW, i] + 0.5 * f[F_NEXT, i]
-    rk4_step(_structure_deriv, sp, z, dt, f[F_NOW], f[F_MID], f[F_NEXT], 4)
+    w = np.empty(20)  # the RK4's stage state, then k1 .. k4
+    rk4_row_stages(_structure_deriv, None, sp, (f[F_NOW], f[F_MID], f[F_NEXT]), z, 0, w, 0, 4, 4, 4, dt)
     hdd, thdd = section_accelerations(sp, z, f[F_NEXT, 0], f[F_NEXT, 1])
     section_input(sp, z, hdd, thdd, dt, u)
 
@@ -1042,7 +1044,7 @@ def elastic_record(data, n):
 def elastic_advance(data, t, n, u):
     """Staggered coupling of the elastic section, structure side (:func:`dynstall.kernels.codegen.coupled_module`,
     OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two
-    steps (``LD_Input_ExtrapInterp``), the structure advanced by RK4 (:func:`dynstall.numerics.rk4_step`) with the
+    steps (``LD_Input_ExtrapInterp``), the structure advanced by RK4 (:data:`dynstall.numerics.rk4_row_stages`) with the
     loads linear over the step (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with
     the accelerations at the extrapolated loads.
     ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``: the packed constants
@@ -1055,7 +1057,10 @@ def elastic_advance(data, t, n, u):
     for i in range(3):
         gf[G_NEXT, i] = 2.0 * gf[G_NOW, i] - gf[G_PREV, i]
         gf[G_MID, i] = 0.5 * (gf[G_NOW, i] + gf[G_NEXT, i])
-    rk4_step(_elastic_deriv, (minv, cc, kk, act), z, dt, gf[G_NOW], gf[G_MID], gf[G_NEXT], 6)  # LD_RK4
+    nz = z.shape[0]
+    w = np.empty(5 * nz)  # the RK4's stage state, then k1 .. k4
+    g3 = (gf[G_NOW], gf[G_MID], gf[G_NEXT])
+    rk4_row_stages(_elastic_deriv, None, (minv, cc, kk, act), g3, z, 0, w, 0, nz, nz, 6, dt)  # LD_RK4
     elastic_accelerations(minv, cc, kk, act, z, gf[G_NEXT], acc)
     elastic_input_row(sp, z, acc, flow[n, 0:2], flow[n, 2:4], dt, u, kins[n])
 

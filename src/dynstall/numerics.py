@@ -171,108 +171,112 @@ def mach_weight(grid: np.ndarray, mach: float):
     return i, (mach - grid[i]) / (grid[i + 1] - grid[i])
 
 
-#: Operation orders of :func:`rk4_stages` (a literal at the call site, folded when the stages are inlined).
-#: ``RK4_TEXTBOOK``: stages ``x + (h/2) k``, ``x + h k`` with ``k = F`` and the update ``x + (h/6)(k1 + 2 k2 + 2 k3 +
-#: k4)`` (Hairer, Nørsett & Wanner 1993, Sec. II.1).  ``RK4_OPENFAST``: OpenFAST UnsteadyAero's ``UA_RK4`` order,
-#: ``k = h F``, stages ``x + 0.5 k``, ``x + k``, the update ``x + (k1 + 2 k2 + 2 k3 + k4)/6``.  The same method; the
-#: two orders round differently (by up to about 1e-12 in a model's outputs), so each caller keeps the order its
-#: outputs were defined with.
+#: Operation orders of the one RK4 (:func:`_rk4_stages`).  ``RK4_TEXTBOOK``: stages ``x + (h/2) k``, ``x + h k`` with
+#: ``k = F`` and the update ``x + (h/6)(k1 + 2 k2 + 2 k3 + k4)`` (Hairer, Nørsett & Wanner 1993, Sec. II.1).
+#: ``RK4_OPENFAST``: OpenFAST UnsteadyAero's ``UA_RK4`` order, ``k = h F``, stages ``x + 0.5 k``, ``x + k``, the update
+#: ``x + (k1 + 2 k2 + 2 k3 + k4)/6``.  The same method; the two orders round differently (by up to about 1e-12 in a
+#: model's outputs), so each caller keeps the order its outputs were defined with.
 RK4_TEXTBOOK, RK4_OPENFAST = False, True
 
 
-@jit_inline
-def rk4_stages(rhs, stage_input, p, aux, x, x_off, w, t_off, k_off, n, n_adv, h, openfast_order):
-    """One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place: the one RK4
-    of the package; every compiled caller takes its steps with it (directly or through :func:`rk4_step`).
+def _rk4_stages(openfast_order: bool, rows_given: bool):
+    """The one RK4 of the package, specialized to an operation order and a kind of stage input (the arguments
+    are constants of the function returned, so numba drops the branches of the other cases before it inlines
+    the function: :data:`rk4_row_stages` and :data:`rk4_ua_stages`).
 
-    Stages (Kutta 1901, "Beitrag zur näherungsweisen Integration totaler Differentialgleichungen", *Z. Math.
-    Phys.* 46; Hairer, Nørsett & Wanner 1993, *Solving Ordinary Differential Equations I*, Sec. II.1, Table 1.2,
-    "the" Runge–Kutta method), with the input ``f`` at the start (``c = 0``), the middle (``c = 1/2``, stages 2
-    and 3) and the end (``c = 1``) of the step::
+    One step ``h`` of the classical fourth-order Runge–Kutta method for ``x' = F(x, f(t))``, in place (Kutta 1901,
+    "Beitrag zur näherungsweisen Integration totaler Differentialgleichungen", *Z. Math. Phys.* 46; Hairer,
+    Nørsett & Wanner 1993, *Solving Ordinary Differential Equations I*, Sec. II.1, Table 1.2, "the" Runge–Kutta
+    method), with the input ``f`` at the start (``c = 0``), the middle (``c = 1/2``, stages 2 and 3) and the end
+    (``c = 1``) of the step::
 
         k1 = F(x, f(0))    k2 = F(x + h k1 / 2, f(1/2))    k3 = F(x + h k2 / 2, f(1/2))    k4 = F(x + h k3, f(1))
         x <- x + (h / 6) (k1 + 2 k2 + 2 k3 + k4)
 
-    Offsets into flat arrays, nothing allocated: the state is ``x[x_off : x_off + n]``, the stage state
-    ``w[t_off : t_off + n]`` and the four stage derivatives ``w[k_off + j n : k_off + (j + 1) n]``, ``j = 0..3``
-    (``w`` may be ``x`` itself: the work slots of a model's state vector).  A stage calls
-    ``rhs(p, xs, stage_input(aux, c), dx)``: ``stage_input`` forms the input at fraction ``c`` of the step from
-    the caller's inputs ``aux``, and ``rhs`` writes ``F`` at the stage state ``xs`` into ``dx`` (views of ``w``;
-    ``p``: its constants).  Only the first ``n_adv`` states are updated (the others are the caller's: stored
-    inputs, discrete states).
+    The function returned is ``(rhs, stage_input, p, aux, x, x_off, w, t_off, k_off, n, n_adv, h)``.  Offsets into
+    flat arrays, nothing allocated: the state is ``x[x_off : x_off + n]``, the stage state ``w[t_off : t_off + n]``
+    and the four stage derivatives ``w[k_off + j n : k_off + (j + 1) n]``, ``j = 0..3`` (``w`` may be ``x``
+    itself: the work slots of a model's state vector).  A stage calls ``rhs(p, xs, f, dx)``, which writes ``F``
+    at the stage state ``xs`` and the input ``f`` into ``dx`` (views of ``w``; ``p``: its constants).  With
+    ``rows_given`` the inputs are given rows, ``aux = (f0, fm, f1)`` at the start, the middle and the end of the
+    step (``stage_input`` unused: ``None``); otherwise ``f = stage_input(aux, c)`` forms the input at fraction
+    ``c`` of the step from the caller's ``aux``.  Only the first ``n_adv`` states are updated (the others are the
+    caller's: stored inputs, discrete states).
 
-    ``openfast_order`` picks the operation order (:data:`RK4_TEXTBOOK` or :data:`RK4_OPENFAST`, a literal at the
-    call site):
+    ``openfast_order`` (:data:`RK4_TEXTBOOK` or :data:`RK4_OPENFAST`):
 
     * ``RK4_OPENFAST``, OpenFAST UnsteadyAero's ``UA_RK4`` (``modules/aerodyn/src/UnsteadyAero.f90``): ``k = h F``
-      stored, stages ``x + 0.5 k`` and ``x + k``, update ``x + (k1 + 2 k2 + 2 k3 + k4) / 6``.  The HGM family
-      (:func:`dynstall.models.hgm.ua_cont_step`: ``hgm``, ``hgm-vortex``, ``oye``, ``ateflap``, and the RK4 start of its
-      ABM4), for parity with OpenFAST's outputs.
+      stored, stages ``x + 0.5 k`` and ``x + k``, update ``x + (k1 + 2 k2 + 2 k3 + k4) / 6``.
     * ``RK4_TEXTBOOK``: ``k = F``, stages ``x + (h/2) k`` and ``x + h k``, update ``x + (h/6)(k1 + 2 k2 + 2 k3 +
-      k4)``.  Every caller of :func:`rk4_step` (the rotorcraft models, the section structures of
-      :mod:`dynstall.aeroelastic`), whose outputs are defined with it, as is :mod:`dynstall.integrate`'s Python twin.
+      k4)``, as in :mod:`dynstall.integrate`'s Python twin.
 
     The four stages run as one loop, so that ``rhs`` (inlined into the loop, as the HGM right-hand side is) is
     compiled once.  ``rhs`` is called from this loop itself: a helper inlined into the loop that took ``p`` (a
     kernel tuple of some twenty arrays) would take a reference to each of its arrays at every stage, which made
-    a Larsen step 20 % slower.  Inlined into its callers (:func:`jit_inline`): the offsets, ``n`` and the order are
-    then constants of the caller, folded by LLVM, and ``rhs`` and ``stage_input`` are the caller's own global
+    a Larsen step 20 % slower.  Inlined into its callers (:func:`jit_inline`): the offsets and ``n`` are then
+    constants of the caller, folded by LLVM, and ``rhs`` and ``stage_input`` are the caller's own global
     functions, called (or inlined) directly; a compiled function passed on as an argument to a compiled call would
-    keep its caller out of numba's disk cache (a "dynamic global").
+    keep its caller out of numba's disk cache (a "dynamic global").  The two cases are fixed when the function is
+    made rather than by arguments because numba copies the whole function into every caller before it drops the
+    branches a literal argument rules out: the specialized function inlines in about half the time.
     """
-    for i in range(n):
-        w[t_off + i] = x[x_off + i]
-    for j in range(4):
-        c = 0.0 if j == 0 else (1.0 if j == 3 else 0.5)  # input time fraction of the stage
-        ko = k_off + n * j
-        rhs(p, w[t_off : t_off + n], stage_input(aux, c), w[ko : ko + n])
+
+    def rk4_stages(rhs, stage_input, p, aux, x, x_off, w, t_off, k_off, n, n_adv, h):
+        for i in range(n):
+            w[t_off + i] = x[x_off + i]
+        for j in range(4):
+            ko = k_off + n * j
+            if rows_given:
+                f = aux[0] if j == 0 else (aux[2] if j == 3 else aux[1])
+            else:
+                f = stage_input(aux, 0.0 if j == 0 else (1.0 if j == 3 else 0.5))  # input time fraction of the stage
+            rhs(p, w[t_off : t_off + n], f, w[ko : ko + n])
+            if openfast_order:
+                for i in range(n):
+                    w[ko + i] *= h
+                    if j < 2:
+                        w[t_off + i] = x[x_off + i] + 0.5 * w[ko + i]
+                    elif j == 2:
+                        w[t_off + i] = x[x_off + i] + w[ko + i]
+            elif j < 3:
+                a = h if j == 2 else 0.5 * h
+                for i in range(n):
+                    w[t_off + i] = x[x_off + i] + a * w[ko + i]
+        k2, k3, k4 = k_off + n, k_off + 2 * n, k_off + 3 * n
         if openfast_order:
-            for i in range(n):
-                w[ko + i] *= h
-                if j < 2:
-                    w[t_off + i] = x[x_off + i] + 0.5 * w[ko + i]
-                elif j == 2:
-                    w[t_off + i] = x[x_off + i] + w[ko + i]
-        elif j < 3:
-            a = h if j == 2 else 0.5 * h
-            for i in range(n):
-                w[t_off + i] = x[x_off + i] + a * w[ko + i]
-    k2, k3, k4 = k_off + n, k_off + 2 * n, k_off + 3 * n
-    if openfast_order:
-        for i in range(n_adv):
-            x[x_off + i] = x[x_off + i] + (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i]) / 6.0
-    else:
-        for i in range(n_adv):
-            x[x_off + i] += (h / 6.0) * (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i])
+            for i in range(n_adv):
+                x[x_off + i] = x[x_off + i] + (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i]) / 6.0
+        else:
+            for i in range(n_adv):
+                x[x_off + i] += (h / 6.0) * (w[k_off + i] + 2.0 * w[k2 + i] + 2.0 * w[k3 + i] + w[k4 + i])
+
+    return rk4_stages
 
 
-@jit_inline
-def _given_input(aux, c):
-    """The input row of a stage of :func:`rk4_step` (``stage_input`` of :func:`rk4_stages`): ``aux = (f0, fm, f1)``,
-    the rows at the start, the middle and the end of the step."""
-    f0, fm, f1 = aux
-    if c == 0.0:
-        return f0
-    if c == 1.0:
-        return f1
-    return fm
+#: :func:`_rk4_stages` in the textbook order with given input rows ``aux = (f0, fm, f1)`` (``stage_input``:
+#: ``None``): the step of the rotorcraft models (:func:`dynstall.models._rotorcraft.rk4_input_step`: Snel, IAG,
+#: Larsen), the ONERA family's sub-steps and the section structures of :mod:`dynstall.aeroelastic` (the typical
+#: and the elastic section), whose outputs are defined with it; :func:`rk4_step` on whole arrays.
+rk4_row_stages = jit_inline(_rk4_stages(RK4_TEXTBOOK, rows_given=True))
+
+#: :func:`_rk4_stages` in OpenFAST's ``UA_RK4`` order with a ``stage_input`` function: the HGM family
+#: (:func:`dynstall.models.hgm.ua_cont_step`: ``hgm``, ``hgm-vortex``, ``oye``, ``ateflap``, and the RK4 start of its
+#: ABM4), for parity with OpenFAST's outputs.
+rk4_ua_stages = jit_inline(_rk4_stages(RK4_OPENFAST, rows_given=False))
 
 
 @jit_inline
 def rk4_step(deriv, p, x, h, f0, fm, f1, n_adv):
-    """One step ``h`` of the classical RK4 for ``x' = F(x, f(t))``, in place, on arrays: :func:`rk4_stages` in the
-    textbook order (:data:`RK4_TEXTBOOK`), its stages in one work array of the step.
+    """One step ``h`` of the classical RK4 for ``x' = F(x, f(t))``, in place, on whole arrays: :data:`rk4_row_stages`
+    (textbook order), its stages in one work array of the step.
 
     ``deriv(p, x, f, dx)`` writes ``F`` into ``dx`` (``p``: its constants); the input ``f`` is ``f0`` at the start
     of the step, ``fm`` at its middle and ``f1`` at its end.  Only the first ``n_adv`` states are updated.  The
-    step of the rotorcraft models (:func:`dynstall.models._rotorcraft.rk4_input_step`: Snel, IAG, Larsen;
-    :mod:`dynstall.models.onera`: the ONERA family's sub-steps) and of the structures of :mod:`dynstall.aeroelastic`
-    (the typical and the elastic section).  Inlined, as :func:`rk4_stages` is, so that ``deriv`` stays the caller's
-    global function.
+    package's own steps call :data:`rk4_row_stages` directly (one inlined function less to compile).
     """
     n = x.shape[0]
     w = np.empty(5 * n)  # the stage state, then k1 .. k4
-    rk4_stages(deriv, _given_input, p, (f0, fm, f1), x, 0, w, 0, n, n, n_adv, h, RK4_TEXTBOOK)
+    rk4_row_stages(deriv, None, p, (f0, fm, f1), x, 0, w, 0, n, n, n_adv, h)
 
 
 @jit

@@ -11,7 +11,7 @@
   (0.75 factor on K_alpha and K_q, plus sign of the impulsive pitch-rate normal force, ``K_qM`` not squared).
 * The step prologue of those models (:func:`step_inputs`: speed floor, ``ds = 2 V dt / c``, Mach weight).
 * The RK4 step with inputs linear over the step (:func:`rk4_input_step`, on the one compiled RK4,
-  :func:`dynstall.numerics.rk4_step`) of the models whose states follow one right-hand side.
+  :data:`dynstall.numerics.rk4_row_stages`) of the models whose states follow one right-hand side.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 
 from ..attached import indicial_attached
 from ..errors import PolarError
-from ..numerics import interp2, jit, jit_inline, mach_weight, rk4_step, wrap_pi
+from ..numerics import interp2, jit, jit_inline, mach_weight, rk4_row_stages, wrap_pi
 from .base import SPEED_FLOOR, U_ALPHA, U_DT, U_SPEED, Parameters, param
 
 DEG = math.pi / 180.0
@@ -214,11 +214,13 @@ def lerp_row(u0, u1, w, out):
 def rk4_input_step(rhs, kp, x, u, s_u0, n_dyn):
     """One classical RK4 step of ``rhs(kp, x, u, dx)`` over ``u``'s ``dt``, from the input row stored at
     ``x[s_u0:s_u0 + 7]`` to ``u`` (inputs linear over the step; the angle interpolated across +-180 deg the short way);
-    the first ``n_dyn`` states advance (:func:`dynstall.numerics.rk4_step`).  The step of the models whose states
-    all follow one right-hand side.  Inlined, as :func:`~dynstall.numerics.rk4_step` is, so that ``rhs`` is the
+    the first ``n_dyn`` states advance (:data:`dynstall.numerics.rk4_row_stages`).  The step of the models whose
+    states all follow one right-hand side.  Inlined, as the RK4 is, so that ``rhs`` is the
     model's global function and its step stays in numba's disk cache."""
     u0 = x[s_u0 : s_u0 + 7].copy()
     u0[U_ALPHA] = u[U_ALPHA] - wrap_pi(u[U_ALPHA] - u0[U_ALPHA])
     um = np.empty(7)
     lerp_row(u0, u, 0.5, um)
-    rk4_step(rhs, kp, x, u[U_DT], u0, um, u, n_dyn)
+    n = x.shape[0]
+    w = np.empty(5 * n)  # the stage state, then k1 .. k4
+    rk4_row_stages(rhs, None, kp, (u0, um, u), x, 0, w, 0, n, n, n_dyn, u[U_DT])

@@ -52,7 +52,7 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import RK4_OPENFAST, jit, jit_inline, lerp, mach_weight, rk4_stages
+from ..numerics import jit, jit_inline, lerp, mach_weight, rk4_ua_stages
 from ._openfast import (
     KINEMATICS,
     MAX_TU_OMEGA,
@@ -145,7 +145,7 @@ N_STATE = 43
 W_XIN, W_K1, W_K2, W_K3, W_K4, W_XT, W_XS = 43, 48, 53, 58, 63, 68, 73
 W_RAW, W_FIX, W_RAW1 = 78, 84, 90
 N_TOTAL = 96
-assert (W_K2, W_K3, W_K4) == (W_K1 + NX, W_K1 + 2 * NX, W_K1 + 3 * NX)  # rk4_stages indexes the stages so
+assert (W_K2, W_K3, W_K4) == (W_K1 + NX, W_K1 + 2 * NX, W_K1 + 3 * NX)  # rk4_ua_stages indexes the stages so
 DIAGNOSTICS = ("alpha_e", "alpha_34", "x1", "x2", "x3", "x4", "x5", "f_st_e", "weight")
 (Y_ALPHA_E, Y_ALPHA34, Y_X1, Y_X2, Y_X3, Y_X4, Y_X5, Y_FSTE, Y_WEIGHT) = range(6, 15)
 
@@ -275,7 +275,7 @@ def cont_rhs(kp, x, st, dx):
     ``W_FIX`` of the state vector ``st`` and the HGM-vortex feed flag in its slot ``S_VON`` (OpenFAST
     ``OtherState%VortexOn``, constant over a step).
 
-    The ``rhs`` of :func:`dynstall.numerics.rk4_stages` (``st``: what :func:`_stage_input` returns), called by its
+    The ``rhs`` of :data:`dynstall.numerics.rk4_ua_stages` (``st``: what :func:`_stage_input` returns), called by its
     stage loop itself: no helper of its own in between, whose taking the kernel tuple would take a reference to
     each of its arrays at every stage (a slower step).
     """
@@ -447,7 +447,7 @@ def cont_outputs(kp, x, fixed, t, y):
 def _stage_input(x, w):
     """The inputs at fraction ``w`` of the step, from the rows at its start (``S_RAW``) and its end (``W_RAW1``),
     into the work slots ``W_RAW``, ``W_FIX`` of the state ``x``; returns ``x`` (the ``stage_input`` of
-    :func:`dynstall.numerics.rk4_stages` in :func:`ua_cont_step` and :func:`_abm4`, read by :func:`cont_rhs`).
+    :data:`dynstall.numerics.rk4_ua_stages` in :func:`ua_cont_step` and :func:`_abm4`, read by :func:`cont_rhs`).
 
     The rows are read at their offsets (:func:`interp_inputs`), not through views of them: the two views taken
     at every stage (each a reference to ``x``) cost 15 % of the batch HGM step (500 against 423 ns a step).
@@ -478,7 +478,7 @@ def _abm4(kp, x, dt):
         x[W_XT + k] = x[S_X + k]
     _deriv_at(kp, x, W_XT, 0.0, S_XD1)
     if n <= 2:
-        rk4_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt, RK4_OPENFAST)  # UA_RK4
+        rk4_ua_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt)  # UA_RK4
     else:
         for k in range(NX):
             x[S_X + k] = x[S_X + k] + dt / 24.0 * (
@@ -583,14 +583,14 @@ def ua_cont_step(kp, x, u, y):
     elif kp.integ == INTEG_ABM4:
         _abm4(kp, x, dt)
     else:
-        # UA_RK4: the package's one RK4 (dynstall.numerics.rk4_stages) in OpenFAST's operation order (RK4_OPENFAST:
+        # UA_RK4: the package's one RK4 (dynstall.numerics.rk4_ua_stages) in OpenFAST's operation order (RK4_OPENFAST:
         # k = dt F, stages x + 0.5 k, x + k, update x + (k1 + 2 k2 + 2 k3 + k4)/6), for parity with OpenFAST's
         # outputs; inputs interpolated to t, t + dt/2, t + dt from the rows S_RAW, W_RAW1.  Over the slots of the
         # state vector: the states at S_X, the stage state at W_XT, the stages at W_K1 .. W_K4 (consecutive blocks
         # of NX, checked below the layout); the offsets and NX are constants, folded into the inlined stage loop.
         # Called here, not through a helper of its own: every inlined level that takes the kernel tuple takes a
         # reference to each of its arrays (a slower batch step).
-        rk4_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt, RK4_OPENFAST)
+        rk4_ua_stages(cont_rhs, _stage_input, kp, x, x, S_X, x, W_XT, W_K1, NX, NX, dt)
     if kp.shed == 0 or kp.variant == VARIANT_OYE:
         x[S_X] = 0.0
         x[S_X + 1] = 0.0

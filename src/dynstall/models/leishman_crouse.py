@@ -109,7 +109,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
-from ..numerics import clip, interp2, jit, lerp, mach_weight, wrap_pi
+from ..numerics import clip, inlined, interp2, jit, lerp, mach_weight, wrap_pi
 from .base import (
     SPEED_FLOOR,
     U_ALPHA,
@@ -137,10 +137,17 @@ from .beddoes_leishman import (
     BeddoesLeishman,
     BeddoesLeishmanParameters,
     LBKernel,
-    f_static,
-    static_blend,
-    tc_rules,
 )
+from .beddoes_leishman import f_static as _lb_f_static
+from .beddoes_leishman import static_blend as _lb_static_blend
+from .beddoes_leishman import tc_rules as _lb_tc_rules
+
+#: The discrete model's stages that take the kernel tuple, inlined here by numba (copies, the same code): compiled
+#: on their own for this model's kernel tuple (its 73 fields passed as arguments) they took about 1.4 s more CPU
+#: time at the first run (on the Zen 4 VM), which the discrete model avoids by having LLVM inline them into its step.
+f_static = inlined(_lb_f_static)
+static_blend = inlined(_lb_static_blend)
+tc_rules = inlined(_lb_tc_rules)
 
 DEG = math.pi / 180.0
 #: Mach number floor: the speed floor at the standard speed of sound (keeps T_I = c M / V finite as U -> 0).

@@ -67,7 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..numerics import blend_weight, deficiency, jit, lerp, mach_weight, rk4_step, wrap_pi
+from ..numerics import blend_weight, deficiency, jit, jit_inline, lerp, mach_weight, rk4_row_stages, wrap_pi
 from ._rotorcraft import (
     cm_slope,
     lerp_row,
@@ -354,10 +354,11 @@ def onera_rhs(kp, x, u, dx):
     _rhs(kp, x, u, dx, False)
 
 
-@jit
+@jit_inline
 def _step_rhs(kp, x, u, dx):
     """The right-hand side the step integrates: :func:`onera_rhs`, without the BH lags for the BH variant (the step
-    updates them exactly, :func:`_bh_lags`)."""
+    updates them exactly, :func:`_bh_lags`).  Inlined into the step's RK4: a library of its own, linked into the
+    step, took about 0.6 s of CPU time at the first run (Zen 4 VM)."""
     _rhs(kp, x, u, dx, kp.variant == VARIANT_BH)
 
 
@@ -601,11 +602,13 @@ def onera_step(kp, x, u, y):
     ds = (max(u0[U_SPEED], SPEED_FLOOR) + max(u[U_SPEED], SPEED_FLOOR)) * dt / kp.chord
     n_sub = max(1, int(math.ceil(ds * kp.rate_max / 2.0)))
     h = dt / n_sub
+    n = x.shape[0]
+    w = np.empty(5 * n)  # the RK4's stage state, then k1 .. k4
     for k in range(n_sub):
         lerp_row(u0, u, k / n_sub, ua)
         lerp_row(u0, u, (k + 0.5) / n_sub, um)
         lerp_row(u0, u, (k + 1.0) / n_sub, ub)
-        rk4_step(_step_rhs, kp, x, h, ua, um, ub, N_DYN)
+        rk4_row_stages(_step_rhs, None, kp, (ua, um, ub), x, 0, w, 0, n, n, N_DYN, h)
     x[S_AD] = wrap_pi(x[S_AD])
     if split:
         _bh_discrete(kp, x, u)
