@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..attached import indicial_attached
+from ..attached import indicial_attached as _lb_indicial_attached
 from ..errors import PolarError
-from ..numerics import interp2, jit, jit_inline, mach_weight, rk4_row_stages, wrap_pi
+from ..numerics import inlined, interp2, jit, jit_inline, mach_weight, rk4_row_stages, wrap_pi
 from .base import SPEED_FLOOR, U_ALPHA, U_DT, U_SPEED, Parameters, param
 
 DEG = math.pi / 180.0
@@ -169,6 +169,11 @@ def step_inputs(u, chord, mach_grid, mach):
     im, wm = mach_weight(mach_grid, mach)
     return v, dt, dt <= 0.0, c_over_v, ds, im, wm
 
+
+#: The Leishman–Beddoes attached-flow stage, inlined here by numba (a copy, the same code): compiled on its own for
+#: each model's kernel tuple it is a library of its own, linked into :func:`beddoes_attached` (about 0.3 s more CPU
+#: time at a first run, Zen 4 VM); the discrete model has LLVM inline it into its step instead.
+indicial_attached = inlined(_lb_indicial_attached)
 
 #: Offsets of the attached-flow entries within a model's state vector (starting at the ``o`` passed in).
 (A_X1, A_X2, A_DA, A_DQ, A_DM3, A_DM4, A_DMQ, A_KQ3, A_A34, A_ADOT, A_QDOT, A_Q) = range(12)
