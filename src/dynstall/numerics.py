@@ -222,6 +222,8 @@ def _rk4_stages(openfast_order: bool, rows_given: bool):
     """
 
     def rk4_stages(rhs, stage_input, p, aux, x, x_off, w, t_off, k_off, n, n_adv, h):
+        """One RK4 step in the operation order and with the stage input fixed by ``_rk4_stages`` (whose docstring
+        gives the arguments)."""
         for i in range(n):
             w[t_off + i] = x[x_off + i]
         for j in range(4):

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import jit, lerp, mach_weight, wrap_pi
+from ..numerics import inlined, jit, lerp, mach_weight, wrap_pi
 from ..polar import kirchhoff_f
 from ._rotorcraft import rk4_input_step, table_at, table_slope_at
 from .base import (
@@ -319,12 +319,17 @@ def iag_init(kp, x, u, y):
     iag_outputs(kp, x, u, y)
 
 
+#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
+#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+_iag_init_inlined = inlined(iag_init)
+
+
 @jit
 def iag_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u``, then the vortex clock."""
     dt = u[U_DT]
     if dt <= 0.0:
-        iag_init(kp, x, u, y)
+        _iag_init_inlined(kp, x, u, y)
         return
     rk4_input_step(iag_rhs, kp, x, u, S_U0, N_DYN)
     if kp.a1 > 0.0:

@@ -46,7 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, PolarError
-from ..numerics import jit, lerp, mach_weight, wrap_pi
+from ..numerics import inlined, jit, lerp, mach_weight, wrap_pi
 from ._rotorcraft import TABLE_FIELDS, project, rk4_input_step, table_at
 from .base import (
     SPEED_FLOOR,
@@ -267,12 +267,17 @@ def larsen_init(kp, x, u, y):
     larsen_outputs(kp, x, u, y)
 
 
+#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
+#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+_larsen_init_inlined = inlined(larsen_init)
+
+
 @jit
 def larsen_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u`` (inputs linear over the step)."""
     dt = u[U_DT]
     if dt <= 0.0:
-        larsen_init(kp, x, u, y)
+        _larsen_init_inlined(kp, x, u, y)
         return
     rk4_input_step(larsen_rhs, kp, x, u, S_U0, N_DYN)
     x[S_TH] = min(max(x[S_TH], 0.0), TWO_PI)

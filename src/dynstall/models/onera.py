@@ -67,7 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..numerics import blend_weight, deficiency, jit, jit_inline, lerp, mach_weight, rk4_row_stages, wrap_pi
+from ..numerics import blend_weight, deficiency, inlined, jit, jit_inline, lerp, mach_weight, rk4_row_stages, wrap_pi
 from ._rotorcraft import (
     cm_slope,
     lerp_row,
@@ -582,12 +582,17 @@ def _bh_lags(kp, x, u0, u):
     x[S_FPP] = fp_new - d_f
 
 
+#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
+#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+_onera_init_inlined = inlined(onera_init)
+
+
 @jit
 def onera_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u`` (inputs linear over the step), then outputs."""
     dt = u[U_DT]
     if dt <= 0.0:
-        onera_init(kp, x, u, y)
+        _onera_init_inlined(kp, x, u, y)
         return
     u0 = x[S_U0 : S_U0 + 7].copy()
     u0[U_ALPHA] = u[U_ALPHA] - wrap_pi(u[U_ALPHA] - u0[U_ALPHA])  # interpolate across +-180 deg the short way

@@ -48,7 +48,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..numerics import jit, lerp, mach_weight, wrap_pi
+from ..numerics import inlined, jit, lerp, mach_weight, wrap_pi
 from ._rotorcraft import STATIC_TABLE_FIELDS, project, rk4_input_step, static_table_values, table_at, table_slope_at
 from .base import (
     SPEED_FLOOR,
@@ -228,12 +228,17 @@ def snel_init(kp, x, u, y):
     snel_outputs(kp, x, u, y)
 
 
+#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
+#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+_snel_init_inlined = inlined(snel_init)
+
+
 @jit
 def snel_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u`` (inputs linear over the step)."""
     dt = u[U_DT]
     if dt <= 0.0:
-        snel_init(kp, x, u, y)
+        _snel_init_inlined(kp, x, u, y)
         return
     rk4_input_step(snel_rhs, kp, x, u, S_U0, N_DYN)
     for i in range(7):
