@@ -575,17 +575,12 @@ def lag_update(y0, c0, c1, r):
     return c1 + (y0 - c0) * math.exp(-r) - (c1 - c0) * phi1(r)
 
 
-#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
-#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
-_lc_init_inlined = inlined(lc_init)
-
-
 @jit
 def lc_step(kp, x, u, y):
     """Advance from the stored previous sample to the input row ``u`` (exponential updates, module docstring)."""
     dt = u[U_DT]
     if dt <= 0.0:
-        _lc_init_inlined(kp, x, u, y)
+        lc_init(kp, x, u, y)  # linked, not inlined: see docs/dev/architecture.md, "Compile time"
         return
     # previous sample (memory) and the current one
     u0 = np.empty(7)
