@@ -397,9 +397,9 @@ class CoupledSystem:
 
 def steady_init(cls):
     """The model's ``init`` as plain Python (:func:`dynstall.numerics.interpreted`: the same operations, the same
-    numbers), for the few steady states a coupled section starts from: compiling it would compile the model's step
-    on its own, and the coupled loop compiles the step again as part of itself
-    (:func:`dynstall.kernels.codegen.coupled_module`)."""
+    numbers), for the few steady states a coupled section starts from: compiled, it would be a library that the
+    coupled run needs nowhere else (the coupled loop, :func:`dynstall.kernels.codegen.coupled_module`, compiles
+    the step as part of itself, and a step that starts from ``init`` on a row with ``dt <= 0`` inlines it)."""
     fn = _STEADY_INITS.get(cls)
     if fn is None:
         fn = _STEADY_INITS[cls] = interpreted(cls.init)

@@ -511,7 +511,7 @@ from {loads_mod} import {loads_name} as _loads
 #: the model's step {step_how}
 _step = {step_expr}
 #: the structure's functions inlined by numba: compiled as part of the loop (their only compiled caller), not as
-#: libraries of their own linked into it (about 0.1-0.3 s less CPU time at the first run, Zen 4 VM)
+#: libraries of their own linked into it (0.21 billion instructions less at Snel's first coupled run, Zen 4 VM)
 _adv = inlined(_advance)
 _lds = inlined(_loads)
 

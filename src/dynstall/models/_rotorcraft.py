@@ -171,8 +171,8 @@ def step_inputs(u, chord, mach_grid, mach):
 
 
 #: The Leishman–Beddoes attached-flow stage, inlined here by numba (a copy, the same code): compiled on its own for
-#: each model's kernel tuple it is a library of its own, linked into :func:`beddoes_attached` (about 0.3 s more CPU
-#: time at a first run, Zen 4 VM); the discrete model has LLVM inline it into its step instead.
+#: each model's kernel tuple it is a library of its own, linked into :func:`beddoes_attached` (1.07 billion
+#: instructions more at Johnson's first coupled run, Zen 4 VM); the discrete model has LLVM inline it into its step.
 indicial_attached = inlined(_lb_indicial_attached)
 
 #: Offsets of the attached-flow entries within a model's state vector (starting at the ``o`` passed in).

@@ -143,8 +143,8 @@ from .beddoes_leishman import static_blend as _lb_static_blend
 from .beddoes_leishman import tc_rules as _lb_tc_rules
 
 #: The discrete model's stages that take the kernel tuple, inlined here by numba (copies, the same code): compiled
-#: on their own for this model's kernel tuple (its 73 fields passed as arguments) they took about 1.4 s more CPU
-#: time at the first run (on the Zen 4 VM), which the discrete model avoids by having LLVM inline them into its step.
+#: on their own for this model's kernel tuple (its 73 fields passed as arguments) they took about 1.4 s of CPU time
+#: in a profile of the first coupled run (Zen 4 VM); the discrete model has LLVM inline them into its step.
 f_static = inlined(_lb_f_static)
 static_blend = inlined(_lb_static_blend)
 tc_rules = inlined(_lb_tc_rules)

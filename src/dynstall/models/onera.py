@@ -358,7 +358,7 @@ def onera_rhs(kp, x, u, dx):
 def _step_rhs(kp, x, u, dx):
     """The right-hand side the step integrates: :func:`onera_rhs`, without the BH lags for the BH variant (the step
     updates them exactly, :func:`_bh_lags`).  Inlined into the step's RK4: a library of its own, linked into the
-    step, took about 0.6 s of CPU time at the first run (Zen 4 VM)."""
+    step, took 0.64 s of CPU time in a profile of the first coupled run (Zen 4 VM)."""
     _rhs(kp, x, u, dx, kp.variant == VARIANT_BH)
 
 
