@@ -9,7 +9,9 @@ from dynstall import simulate
 from dynstall.aeroelastic import ATTACHED_FLOW, TypicalSection, limit_cycle, pitch_damping, simulate_section
 from dynstall.cases import load_case
 from dynstall.errors import CaseFileError, MotionError, SimulationError
+from dynstall.kernels import codegen
 from dynstall.linearize import OperatingPoint, linearize
+from dynstall.registry import REGISTRY
 
 DEG = math.pi / 180
 
@@ -160,10 +162,22 @@ def test_shipped_example_case():
     assert case.motion.mean_deg == 14.0 and case.motion.reduced_frequency == pytest.approx(0.1, rel=0.01)
 
 
-@pytest.mark.parametrize("model", ["beddoes-leishman", "snel"])
+#: The models whose step guards its steady start by ``models.base.STARTS``: the compiled coupled loop runs the step
+#: without it (``numerics.inlined(step, STARTS=False)``), the python engine the plain step.
+_STARTS_GUARDED = sorted(name for name, cls in REGISTRY.items() if codegen._guards_start(cls))
+
+
+def test_the_steps_that_start_on_their_own_guard_it():
+    """Every step with an ``init`` call or deficiencies zeroed on the row with dt <= 0 reads ``STARTS``."""
+    assert {"snel", "iag", "larsen", "onera", "leishman-crouse", "sheng", "johnson", "gangwani"} <= set(_STARTS_GUARDED)
+
+
+@pytest.mark.parametrize("model", ["beddoes-leishman", *_STARTS_GUARDED])
 def test_staggered_coupling_engines_give_the_same_numbers(naca0012_polar, model):
     """The compiled coupled loop and the same loop interpreted around the model's plain step (``engine="python"``,
-    the readable reference) give the same response to the last bit; ``auto`` runs one of them."""
+    the readable reference) give the same response to the last bit; ``auto`` runs one of them.  For the models
+    whose compiled loop runs the step without its steady start, the plain step still has it: the start is then
+    shown to change nothing on the loop's rows."""
     sec = TypicalSection(mean_deg=14.0, mach=0.3, cycles=2, steps_per_cycle=180)
     engines = ("numba", "python", "auto")
     runs = [simulate_section(model, naca0012_polar, sec, coupling="staggered", engine=e) for e in engines]

@@ -12,7 +12,7 @@ from numba.core import event
 from dynstall import HarmonicMotion, SinusoidalPitch, simulate
 from dynstall.cli import main
 from dynstall.models import base
-from dynstall.numerics import NO_JIT, interpreted, is_compiled, numba_power
+from dynstall.numerics import NO_JIT, inlined, interpreted, is_compiled, numba_power
 from dynstall.registry import list_models
 from dynstall.simulate import build_model, inputs_from_kinematics
 
@@ -24,6 +24,30 @@ pytestmark = pytest.mark.skipif(NO_JIT, reason="DYNSTALL_NO_JIT=1: nothing is co
 @numba.njit
 def _power(a, b):
     return a**b
+
+
+#: a module constant read by ``_started`` (as a model's step reads ``models.base.STARTS``)
+STARTS = True
+
+
+@numba.njit
+def _started(x):
+    return 1.0 if STARTS and x <= 0.0 else 2.0
+
+
+def test_inlined_copy_reads_the_module_constants_it_is_given():
+    """``numerics.inlined(fn, NAME=value)``: the copy compiled into a caller reads the constant given, the
+    function itself its module's; a name the function's module does not define is refused."""
+    running = inlined(_started, STARTS=False)
+
+    @numba.njit
+    def call(x):
+        return running(x)
+
+    assert _started(-1.0) == 1.0 and _started(1.0) == 2.0
+    assert call(-1.0) == 2.0 and call(1.0) == 2.0
+    with pytest.raises(TypeError, match="NOT_A_GLOBAL"):
+        inlined(_started, NOT_A_GLOBAL=False)
 
 
 def test_numba_power_is_numbas_power():

@@ -198,7 +198,7 @@ class TypicalSection(Motion):
 (P_C, P_XP, P_V, P_MACH, P_QF, P_M00, P_M01, P_M11, P_KH, P_KT, P_CH, P_CT, P_TH0) = range(13)
 
 
-@jit
+@jit_inline
 def section_input(sp, z, hdd, thdd, dt, out):
     """Model input row of the structural state ``z = (h, theta, h_dot, theta_dot)`` and accelerations."""
     v = sp[P_V]
@@ -214,19 +214,25 @@ def section_input(sp, z, hdd, thdd, dt, out):
     out[6] = dt
 
 
-@jit
+@jit_inline
 def section_loads(sp, y):
     """Lift [N/m] and moment about the pitch axis [N m/m] of an output row (cn, cc, cl, cd, cm, ...)."""
     qc = sp[P_QF] * sp[P_C]
     return qc * y[2], qc * sp[P_C] * (y[4] + y[0] * (sp[P_XP] - 0.25))
 
 
-@jit
+@jit_inline
 def section_accelerations(sp, z, lift, moment):
     """``(h_dd, theta_dd)`` from the structural equations with the given loads."""
     f1 = -sp[P_CH] * z[2] - sp[P_KH] * z[0] - lift
     f2 = -sp[P_CT] * z[3] - sp[P_KT] * (z[1] - sp[P_TH0]) + moment
     return sp[P_M00] * f1 + sp[P_M01] * f2, sp[P_M01] * f1 + sp[P_M11] * f2
+
+
+#: The three as plain Python (:func:`dynstall.numerics.interpreted`, the same numbers) for the few calls before the
+#: coupled loop (steady state, first input row): the loop inlines them (:func:`typical_advance`), so compiled on
+#: their own they would be three libraries that a staggered run uses only there.
+_loads_py, _accelerations_py, _input_py = map(interpreted, (section_loads, section_accelerations, section_input))
 
 
 class _Section:
@@ -275,14 +281,14 @@ class _Section:
         return 0.5 * m * hd**2 + s * hd * td + 0.5 * inertia * td**2 + 0.5 * self.kh * dh**2 + 0.5 * self.kt * dt**2
 
     def loads(self, y) -> tuple[float, float]:
-        return section_loads(self.sp, np.ascontiguousarray(y, dtype=float))
+        return _loads_py(self.sp, np.ascontiguousarray(y, dtype=float))
 
     def accelerations(self, z, lift, moment) -> np.ndarray:
-        return np.array(section_accelerations(self.sp, np.ascontiguousarray(z, dtype=float), lift, moment))
+        return np.array(_accelerations_py(self.sp, np.ascontiguousarray(z, dtype=float), lift, moment))
 
     def input_row(self, z, acc, dt=0.0) -> np.ndarray:
         out = np.empty(7)
-        section_input(self.sp, np.ascontiguousarray(z, dtype=float), float(acc[0]), float(acc[1]), dt, out)
+        _input_py(self.sp, np.ascontiguousarray(z, dtype=float), float(acc[0]), float(acc[1]), dt, out)
         return out
 
 
@@ -492,9 +498,12 @@ def _coupled_loop(cls, advance, loads, engine: str, args: tuple):
     from .models.base import AUTO_INTERPRETED_STEPS
     from .numerics import is_compiled
 
+    t = args[4]
+    if t.size > 1 and not np.all(np.diff(t) > 0.0):  # the loop's step has no steady start (models.base.STARTS)
+        raise SimulationError(f"the coupled loop needs a strictly increasing time grid, got {t[:5]} ...")
     if engine == "auto":
         loop = coupled_module(cls, advance, loads).coupled_loop
-        engine = "numba" if args[4].shape[0] > AUTO_INTERPRETED_STEPS or is_compiled(loop, args) else "python"
+        engine = "numba" if t.shape[0] > AUTO_INTERPRETED_STEPS or is_compiled(loop, args) else "python"
     return coupled_function(cls, advance, loads, engine), engine
 
 

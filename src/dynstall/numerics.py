@@ -62,14 +62,26 @@ def jit_llvm_inline(fn):
     return numba.njit(cache=True, nogil=True, forceinline=True)(fn)
 
 
-def inlined(fn):
+def inlined(fn, **constants):
     """A copy of the compiled function ``fn`` that numba inlines into its compiled callers (``inline="always"``):
     its code is compiled as part of each caller, never on its own (so it has no disk cache of its own; the
-    callers' cache keys must follow its source).  ``fn`` itself when it is inlined by numba already or nothing
-    is compiled (``DYNSTALL_NO_JIT``)."""
-    if NO_JIT or getattr(fn, "targetoptions", {}).get("inline") == "always":
+    callers' cache keys must follow its source).  ``fn`` itself when it is inlined by numba already (and no
+    ``constants`` are given) or nothing is compiled (``DYNSTALL_NO_JIT``).
+
+    ``constants``: module globals of ``fn`` that the copy reads with other values.  numba reads a global as a
+    compile-time constant and drops the branches a constant condition rules out before it inlines, so
+    ``inlined(step, STARTS=False)`` is the step without its steady start (:data:`dynstall.models.base.STARTS`).
+    """
+    if NO_JIT or (not constants and getattr(fn, "targetoptions", {}).get("inline") == "always"):
         return fn
-    return numba.njit(nogil=True, inline="always")(fn.py_func)
+    py = fn.py_func
+    if constants:
+        missing = sorted(set(constants) - set(py.__globals__))
+        if missing:
+            raise TypeError(f"{py.__qualname__} has no module constant {', '.join(missing)} to replace")
+        scope = {**py.__globals__, **constants}
+        py = types.FunctionType(py.__code__, scope, py.__name__, py.__defaults__, py.__closure__)
+    return numba.njit(nogil=True, inline="always")(py)
 
 
 def damped_fixed_point(update, x0: float, *, max_iter: int, tol: float = 1e-13) -> float | None:

@@ -155,10 +155,11 @@ class IndicialParameters(Parameters):
 @jit_inline
 def step_inputs(u, chord, mach_grid, mach):
     """The prologue of a step on input row ``u`` at Mach number ``mach`` (the model's own cap applied):
-    ``(v, dt, first, c_over_v, ds, im, wm)``.
+    ``(v, dt, c_over_v, ds, im, wm)``.
 
-    ``v = max(U, SPEED_FLOOR)`` [m/s], ``dt`` [s], ``first`` (``dt <= 0``: the steady state), ``c_over_v = c / v``
-    [s], the semichords travelled ``ds = 2 v dt / c`` and the Mach weight ``(im, wm)`` on ``mach_grid``
+    ``v = max(U, SPEED_FLOOR)`` [m/s], ``dt`` [s] (``dt <= 0``: the steady start, which the step tests itself, see
+    :data:`dynstall.models.base.STARTS`), ``c_over_v = c / v`` [s], the semichords travelled ``ds = 2 v dt / c``
+    and the Mach weight ``(im, wm)`` on ``mach_grid``
     (:func:`dynstall.numerics.mach_weight`).  Inlined (numba); it takes the chord and the grid rather than the
     kernel tuple, so it is compiled once for every model.
     """
@@ -167,7 +168,7 @@ def step_inputs(u, chord, mach_grid, mach):
     c_over_v = chord / v
     ds = 2.0 * dt / c_over_v
     im, wm = mach_weight(mach_grid, mach)
-    return v, dt, dt <= 0.0, c_over_v, ds, im, wm
+    return v, dt, c_over_v, ds, im, wm
 
 
 #: The Leishman–Beddoes attached-flow stage, inlined here by numba (a copy, the same code): compiled on its own for

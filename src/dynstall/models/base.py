@@ -94,6 +94,16 @@ _INTERPRETED_INSTEAD_OF_LOADING = [0.0]
 #: Speed below which the non-dimensional rates are formed with this floor [m/s] (U -> 0 guard).
 SPEED_FLOOR = 0.01
 
+#: The steady start of a step: on an input row with ``dt <= 0`` a step returns the model's steady state (its
+#: ``init``, or its update with every deficiency zero), which is how a run starts.  Steps guard that code with
+#: this constant, ``if STARTS and dt <= 0.0:`` or ``first = STARTS and dt <= 0.0``, so that a caller whose rows
+#: all have ``dt > 0`` can compile the step without it: ``dynstall.numerics.inlined(step, STARTS=False)``
+#: (numba reads the global as a constant and drops the branches).  The staggered coupled loops do
+#: (:func:`dynstall.kernels.codegen.coupled_module`): their first sample is the steady state found before the
+#: loop, so the start is never taken there; compiled for the loop, it made Leishman-Crouse's first coupled run 14 %
+#: longer (``benchmarks/README.md``, "First run of the coupled sections").
+STARTS = True
+
 
 def reduced_pitch_rate(pitch_rate, chord, speed):
     """The input column ``q = pitch_rate c / U``, the non-dimensional pitch rate of the indicial formulation

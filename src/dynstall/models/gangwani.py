@@ -56,6 +56,7 @@ from ._rotorcraft import (
     table_at,
 )
 from .base import (
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_MACH,
@@ -157,7 +158,8 @@ def gangwani_step(kp, x, u, y):
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
     mach = min(u[U_MACH], MACH_CAP)
-    v, dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(
@@ -168,13 +170,13 @@ def gangwani_step(kp, x, u, y):
     rel = wrap_pi(alpha_e - alpha0)
     rising = a_rate * rel > 0.0
     a_ss = lerp(kp.alpha_ss, im, wm) - alpha0 if rel >= 0.0 else lerp(kp.alpha_ss, im, wm) + alpha0
-    phase = PH_ATT if first else int(x[S_PHASE])
+    phase = PH_ATT if STARTS and first else int(x[S_PHASE])
     phase = next_phase(kp, phase, abs(rel), rising, a_rate, a_ss)
     x[S_PHASE] = phase
     # lagged phase factors: first-order lag over t_phase toward the (piecewise constant) factor of the phase
     ka_t = kp.ka[phase]
     kc_t = kp.kc[phase]
-    if first:
+    if STARTS and first:
         x[S_KA] = ka_t
         x[S_KC] = kc_t
     else:

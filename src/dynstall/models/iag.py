@@ -57,6 +57,7 @@ from ..polar import kirchhoff_f
 from ._rotorcraft import rk4_input_step, table_at, table_slope_at
 from .base import (
     SPEED_FLOOR,
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_DT,
@@ -328,7 +329,7 @@ _iag_init_inlined = inlined(iag_init)
 def iag_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u``, then the vortex clock."""
     dt = u[U_DT]
-    if dt <= 0.0:
+    if STARTS and dt <= 0.0:  # the steady start (see dynstall.models.base.STARTS)
         _iag_init_inlined(kp, x, u, y)
         return
     rk4_input_step(iag_rhs, kp, x, u, S_U0, N_DYN)

@@ -55,6 +55,7 @@ from ._rotorcraft import (
     table_at,
 )
 from .base import (
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_MACH,
@@ -154,7 +155,8 @@ def johnson_step(kp, x, u, y):
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
     mach = u[U_MACH]
-    v, _dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(
         kp, x, 0, alpha, adot, u[U_Q], u[U_Q_DOT], mach, ds, c_over_v, first, cl_alpha
@@ -166,7 +168,7 @@ def johnson_step(kp, x, u, y):
     # vortex pulses, Eq. (5.3)
     a_pos = lerp(kp.alpha_ss, im, wm) + kp.dalpha_ds
     a_neg = lerp(kp.alpha_ss_neg, im, wm) - kp.dalpha_ds
-    if first:
+    if STARTS and first:
         x[S_CLOCK] = -1.0
         x[S_SIDE] = 0.0
         x[S_ARMED] = 1.0

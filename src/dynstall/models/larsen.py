@@ -50,6 +50,7 @@ from ..numerics import inlined, jit, lerp, mach_weight, wrap_pi
 from ._rotorcraft import TABLE_FIELDS, project, rk4_input_step, table_at
 from .base import (
     SPEED_FLOOR,
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_DT,
@@ -276,7 +277,7 @@ _larsen_init_inlined = inlined(larsen_init)
 def larsen_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u`` (inputs linear over the step)."""
     dt = u[U_DT]
-    if dt <= 0.0:
+    if STARTS and dt <= 0.0:  # the steady start (see dynstall.models.base.STARTS)
         _larsen_init_inlined(kp, x, u, y)
         return
     rk4_input_step(larsen_rhs, kp, x, u, S_U0, N_DYN)

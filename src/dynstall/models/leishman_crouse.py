@@ -112,6 +112,7 @@ from ..attached import k_alpha, k_alpha_m, k_q, k_q_m
 from ..numerics import clip, inlined, interp2, jit, lerp, mach_weight, wrap_pi
 from .base import (
     SPEED_FLOOR,
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_DT,
@@ -579,7 +580,7 @@ def lag_update(y0, c0, c1, r):
 def lc_step(kp, x, u, y):
     """Advance from the stored previous sample to the input row ``u`` (exponential updates, module docstring)."""
     dt = u[U_DT]
-    if dt <= 0.0:
+    if STARTS and dt <= 0.0:  # the steady start (see dynstall.models.base.STARTS)
         lc_init(kp, x, u, y)  # linked, not inlined: see docs/dev/architecture.md, "Compile time"
         return
     # previous sample (memory) and the current one

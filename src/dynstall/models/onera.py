@@ -78,6 +78,7 @@ from ._rotorcraft import (
 )
 from .base import (
     SPEED_FLOOR,
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_DT,
@@ -591,7 +592,7 @@ _onera_init_inlined = inlined(onera_init)
 def onera_step(kp, x, u, y):
     """One RK4 step from the stored previous input row to ``u`` (inputs linear over the step), then outputs."""
     dt = u[U_DT]
-    if dt <= 0.0:
+    if STARTS and dt <= 0.0:  # the steady start (see dynstall.models.base.STARTS)
         _onera_init_inlined(kp, x, u, y)
         return
     u0 = x[S_U0 : S_U0 + 7].copy()

@@ -62,6 +62,7 @@ from ..errors import ParameterError, PolarError
 from ..numerics import blend_weight, clip, deficiency, jit, lerp, wrap_pi
 from ._rotorcraft import N_ATTACHED, IndicialParameters, beddoes_attached, step_inputs, table_at
 from .base import (
+    STARTS,
     U_ALPHA,
     U_ALPHA_DOT,
     U_MACH,
@@ -235,7 +236,8 @@ def sheng_step(kp, x, u, y):
     alpha = u[U_ALPHA]
     adot = u[U_ALPHA_DOT]
     mach = u[U_MACH]
-    _v, _dt, first, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    _v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
+    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
     cn_alpha = lerp(kp.cn_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     # 1. attached flow
@@ -243,8 +245,8 @@ def sheng_step(kp, x, u, y):
         kp, x, 0, alpha, adot, u[U_Q], u[U_Q_DOT], mach, ds, c_over_v, first, cn_alpha
     )
     # 2. lagged onset angle and critical angle
-    dalpha = 0.0 if first else wrap_pi(alpha - x[S_ALPHA])
-    x[S_DALPHA] = 0.0 if first else deficiency(x[S_DALPHA], dalpha, ds / kp.t_alpha)
+    dalpha = 0.0 if STARTS and first else wrap_pi(alpha - x[S_ALPHA])
+    x[S_DALPHA] = 0.0 if STARTS and first else deficiency(x[S_DALPHA], dalpha, ds / kp.t_alpha)
     x[S_ALPHA] = alpha
     a_lag = wrap_pi(alpha - x[S_DALPHA] - alpha0)  # alpha' measured from alpha0
     r = 0.5 * c_over_v * adot
@@ -260,12 +262,12 @@ def sheng_step(kp, x, u, y):
     if not away:
         shift = -shift if kp.shift_signed == 1 else 0.0
     fp = table_at(alpha0 + a_lag - side * shift, kp.alpha_grid, kp.f_tab, im, wm)
-    dfp = 0.0 if first else fp - x[S_FP]
+    dfp = 0.0 if STARTS and first else fp - x[S_FP]
     x[S_FP] = fp
-    x[S_DF] = 0.0 if first else deficiency(x[S_DF], dfp, ds / kp.tf)
+    x[S_DF] = 0.0 if STARTS and first else deficiency(x[S_DF], dfp, ds / kp.tf)
     fpp = clip(fp - x[S_DF], 0.0, 1.0)
     # 4. vortex clock and vortex lift
-    tau = 0.0 if first else x[S_TAU]
+    tau = 0.0 if STARTS and first else x[S_TAU]
     if stalled or tau > 0.0:
         tau += ds
         if tau > kp.tvl + 0.5 * kp.tv:
