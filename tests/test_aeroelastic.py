@@ -187,3 +187,12 @@ def test_staggered_coupling_engines_give_the_same_numbers(naca0012_polar, model)
         for s in ("h", "theta", "theta_dot"):
             assert np.array_equal(res[s], runs[0][s]), (model, s)
     assert np.ptp(runs[0]["theta"]) > 0.5 * DEG  # the section moves (a 1 deg release)
+
+
+def test_coupled_loop_refuses_a_time_grid_that_does_not_increase(naca0012_polar, monkeypatch):
+    """The loop's step has no steady start (every row must have dt > 0): a repeated time is refused, not run."""
+    sec = TypicalSection(mach=0.3, cycles=1, steps_per_cycle=60)
+    grid = sec.time_grid()
+    monkeypatch.setattr(TypicalSection, "time_grid", lambda self: np.concatenate([grid[:10], grid[9:]]))
+    with pytest.raises(SimulationError, match="strictly increasing time grid"):
+        simulate_section("snel", naca0012_polar, sec, coupling="staggered")

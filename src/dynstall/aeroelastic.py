@@ -499,8 +499,13 @@ def _coupled_loop(cls, advance, loads, engine: str, args: tuple):
     from .numerics import is_compiled
 
     t = args[4]
-    if t.size > 1 and not np.all(np.diff(t) > 0.0):  # the loop's step has no steady start (models.base.STARTS)
-        raise SimulationError(f"the coupled loop needs a strictly increasing time grid, got {t[:5]} ...")
+    bad = np.flatnonzero(~(np.diff(t) > 0.0))  # the loop's step has no steady start (models.base.STARTS)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise SimulationError(
+            f"the coupled loop needs a strictly increasing time grid, got t[{i}] = {t[i]!r} s after "
+            f"t[{i - 1}] = {t[i - 1]!r} s"
+        )
     if engine == "auto":
         loop = coupled_module(cls, advance, loads).coupled_loop
         engine = "numba" if t.shape[0] > AUTO_INTERPRETED_STEPS or is_compiled(loop, args) else "python"
