@@ -96,12 +96,13 @@ SPEED_FLOOR = 0.01
 
 #: The steady start of a step: on an input row with ``dt <= 0`` a step returns the model's steady state (its
 #: ``init``, or its update with every deficiency zero), which is how a run starts.  Steps guard that code with
-#: this constant, ``if STARTS and dt <= 0.0:`` or ``first = STARTS and dt <= 0.0``, so that a caller whose rows
-#: all have ``dt > 0`` can compile the step without it: ``dynstall.numerics.inlined(step, STARTS=False)``
-#: (numba reads the global as a constant and drops the branches).  The staggered coupled loops do
-#: (:func:`dynstall.kernels.codegen.coupled_module`): their first sample is the steady state found before the
-#: loop, so the start is never taken there; compiled for the loop, it made Leishman-Crouse's first coupled run 14 %
-#: longer (``benchmarks/README.md``, "First run of the coupled sections").
+#: this constant, ``if STARTS and dt <= 0.0:``, or ``... if STARTS and first else ...`` with ``first = dt <= 0.0``
+#: where the start is spread through the step, so that a caller whose rows all have ``dt > 0`` can compile the
+#: step without it: ``dynstall.numerics.inlined(step, STARTS=False)`` (numba reads the global as a constant and
+#: drops the branches on it before it inlines; a variable assigned from it is not pruned).  The staggered coupled
+#: loops do (:func:`dynstall.kernels.codegen.coupled_module`): their first sample is the steady state found before
+#: the loop, so the start is never taken there; compiled for the loop, it made Leishman-Crouse's first coupled run
+#: 14 % longer (``benchmarks/README.md``, "First run of the coupled sections").
 STARTS = True
 
 

@@ -159,7 +159,7 @@ def gangwani_step(kp, x, u, y):
     adot = u[U_ALPHA_DOT]
     mach = min(u[U_MACH], MACH_CAP)
     v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
-    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
+    first = dt <= 0.0  # the steady start, tested as `STARTS and first` (dynstall.models.base.STARTS)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(

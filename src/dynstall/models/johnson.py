@@ -156,7 +156,7 @@ def johnson_step(kp, x, u, y):
     adot = u[U_ALPHA_DOT]
     mach = u[U_MACH]
     v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
-    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
+    first = dt <= 0.0  # the steady start, tested as `STARTS and first` (dynstall.models.base.STARTS)
     cl_alpha = lerp(kp.cl_alpha, im, wm)
     alpha_e, cni, cm_att = beddoes_attached(
         kp, x, 0, alpha, adot, u[U_Q], u[U_Q_DOT], mach, ds, c_over_v, first, cl_alpha

@@ -237,7 +237,7 @@ def sheng_step(kp, x, u, y):
     adot = u[U_ALPHA_DOT]
     mach = u[U_MACH]
     _v, dt, c_over_v, ds, im, wm = step_inputs(u, kp.chord, kp.mach_grid, mach)
-    first = dt <= 0.0  # the steady start: taken where STARTS (see dynstall.models.base.STARTS)
+    first = dt <= 0.0  # the steady start, tested as `STARTS and first` (dynstall.models.base.STARTS)
     cn_alpha = lerp(kp.cn_alpha, im, wm)
     alpha0 = lerp(kp.alpha0, im, wm)
     # 1. attached flow
