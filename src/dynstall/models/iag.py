@@ -320,8 +320,7 @@ def iag_init(kp, x, u, y):
     iag_outputs(kp, x, u, y)
 
 
-#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
-#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+#: The steady start, inlined into the step (docs/dev/architecture.md, "Compile time").
 _iag_init_inlined = inlined(iag_init)
 
 

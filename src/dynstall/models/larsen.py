@@ -268,8 +268,7 @@ def larsen_init(kp, x, u, y):
     larsen_outputs(kp, x, u, y)
 
 
-#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
-#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+#: The steady start, inlined into the step (docs/dev/architecture.md, "Compile time").
 _larsen_init_inlined = inlined(larsen_init)
 
 

@@ -583,8 +583,7 @@ def _bh_lags(kp, x, u0, u):
     x[S_FPP] = fp_new - d_f
 
 
-#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
-#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+#: The steady start, inlined into the step (docs/dev/architecture.md, "Compile time").
 _onera_init_inlined = inlined(onera_init)
 
 

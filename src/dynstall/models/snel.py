@@ -229,8 +229,7 @@ def snel_init(kp, x, u, y):
     snel_outputs(kp, x, u, y)
 
 
-#: The steady state the step starts from on a row with dt <= 0, inlined into the step by numba: a library of its
-#: own, linked into the step, is a longer first run (docs/dev/architecture.md, "Compile time").
+#: The steady start, inlined into the step (docs/dev/architecture.md, "Compile time").
 _snel_init_inlined = inlined(snel_init)
 
 
