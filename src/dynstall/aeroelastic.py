@@ -960,10 +960,11 @@ def elastic_accelerations(minv, cc, kk, act, z, gf, out):
         out[i] = (minv[i, 0] * a0 + minv[i, 1] * a1 + minv[i, 2] * a2) * act[i]
 
 
-@jit
+@jit_inline
 def _elastic_deriv(p, z, gf, out):
     """``z' = (q', q'')`` under the generalized loads ``gf``, zero for the inactive degrees of freedom
-    (``LD_CalcContStateDeriv``); ``p = (M^-1, C, K, active)``."""
+    (``LD_CalcContStateDeriv``); ``p = (M^-1, C, K, active)``.  Inlined into the RK4 of :func:`elastic_advance`, its
+    only caller."""
     minv, cc, kk, act = p
     acc = np.empty(3)
     elastic_accelerations(minv, cc, kk, act, z, gf, acc)
@@ -1038,9 +1039,10 @@ def elastic_loads(sp, gfm, kin, y, gf, extra):
 (G_NOW, G_PREV, G_NEXT, G_MID) = range(4)
 
 
-@jit
+@jit_inline
 def elastic_record(data, n):
-    """Sample ``n`` of the records: state and accelerations at the last loads, the loads, the flow angle."""
+    """Sample ``n`` of the records: state and accelerations at the last loads, the loads, the flow angle.  Inlined
+    into :func:`elastic_loads_record`; the first sample, before the loop, is recorded by :data:`_record_py`."""
     minv, cc, kk, act, z, gf, acc, extra, kins, struct, loads = (
         data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[9], data[11], data[12], data[13]
     )  # fmt: skip
@@ -1091,6 +1093,13 @@ def elastic_loads_record(data, t, n, u, y):
     elastic_record(data, n)
 
 
+#: :func:`elastic_record` as plain Python (:func:`dynstall.numerics.interpreted`, the same numbers) for the first
+#: sample: compiled on its own, for its one call before the loop, it would be a library of its own (its argument,
+#: the tuple of fourteen arrays, makes it the largest of the structure's; 0.7 billion instructions less at Snel's
+#: first run with the structure's derivative inlined as well, Zen 4 VM).
+_record_py = interpreted(elastic_record)
+
+
 class _Elastic:
     """The packed constants of an :class:`ElasticSection` for the compiled helpers (SI, radians)."""
 
@@ -1106,11 +1115,6 @@ class _Elastic:
             [c, sec.twist_deg * DEG, sec.aero_factor * 0.5 * sec.air_density * c, sec.vec_aq[0] * c,
              sec.vec_aq[1] * c, sec.speed_of_sound]
         )  # fmt: skip
-
-    def accelerations(self, z, gf) -> np.ndarray:
-        out = np.empty(3)
-        elastic_accelerations(self.minv, self.cc, self.kk, self.act, z, gf, out)
-        return out
 
 
 def simulate_elastic_section(
@@ -1187,7 +1191,7 @@ def simulate_elastic_section(
     init(kp, x, row, y[0])
     elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
     gf[G_PREV] = gf[G_NOW]
-    elastic_record(data, 0)
+    _record_py(data, 0)
     loop(*args)
     alpha = kins[:, K_ALPHA]
     speed = kins[:, K_SPEED]
