@@ -208,3 +208,50 @@ def test_power_detection_reads_the_bytecode():
     assert not _has_power(double.__code__)
     assert _has_power(cube_in_place.__code__)
     assert _has_power(squares.__code__)
+
+
+@pytest.mark.parametrize("model", MODEL_NAMES)
+def test_the_kernel_tuple_holds_its_arrays_read_only(naca0012_polar, model):
+    """Every array of a kernel tuple has one numba type (read-only), so that a helper called with a polar table
+    and with an array computed by ``pack`` is compiled once."""
+    mdl = build_model(model, naca0012_polar, mach=0.3)
+    arrays = {name: v for name, v in mdl.kp._asdict().items() if isinstance(v, np.ndarray)}
+    assert arrays
+    assert [name for name, v in arrays.items() if v.flags.writeable] == []
+    with pytest.raises(ValueError, match="read-only"):
+        next(iter(arrays.values()))[...] = 0.0
+
+
+_ONE_COMPILATION = """
+import gc
+import sys
+
+import numba
+from dynstall import SinusoidalPitch, simulate
+from dynstall.aeroelastic import TypicalSection, simulate_section
+from dynstall.cases import shipped_data
+from dynstall.polar import Polar
+
+polar = Polar.from_csv(shipped_data("naca0012_m03_static_polar.csv"))
+motion = SinusoidalPitch(mean_deg=10.0, amplitude_deg=10.0, reduced_frequency=0.1, mach=0.3, chord_m=0.1, cycles=1,
+                         steps_per_cycle=200)
+for model in sys.argv[1:]:
+    simulate(model, polar, motion)
+    simulate_section(model, polar, TypicalSection(mean_deg=14.0, mach=0.3), coupling="staggered")
+twice = sorted(f"{d.py_func.__module__}.{d.py_func.__qualname__}: {[str(s) for s in d.signatures]}"
+               for d in gc.get_objects()
+               if isinstance(d, numba.core.registry.CPUDispatcher) and d.py_func.__module__.startswith("dynstall")
+               and len(d.signatures) > 1)
+print("\\n".join(twice))
+"""
+
+
+def test_a_first_run_compiles_every_function_once():
+    """The simulate and coupled runs of the models whose helpers were compiled twice (a literal flag, read-only
+    tables beside writeable arrays) add one signature per compiled function, in a fresh process."""
+    import subprocess
+    import sys
+
+    models = ["snel", "iag", "larsen", "leishman-crouse", "beddoes-leishman", "hgm"]
+    done = subprocess.run([sys.executable, "-c", _ONE_COMPILATION, *models], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == ""

@@ -547,7 +547,7 @@ class Model:
     def kp(self):
         """The packed kernel parameters (computed once)."""
         if self._kp is None:
-            self._kp = self.pack()
+            self._kp = _read_only(self.pack())
         return self._kp
 
     def pack(self):
@@ -698,3 +698,21 @@ class Model:
             "fitted_on": list(cls.fitted_on),
             "references": list(cls.references),
         }
+
+
+def _read_only(kp):
+    """``kp`` with its arrays as read-only views (the data shared, no copy).
+
+    numba types a read-only array apart from a writeable one, so a helper called with a table of the polar (read-only,
+    :class:`dynstall.polar.Polar`) and with an array computed by ``pack`` was compiled twice (``interp``, ``interp2``,
+    ``table_at`` in the first run of Leishman-Beddoes, Leishman-Crouse, IAG, Larsen; ``at`` in HGM's).  Read-only,
+    every array of the kernel tuple has one type, and a step cannot write into its parameters.
+    """
+
+    def ro(v):
+        if isinstance(v, np.ndarray) and v.flags.writeable:
+            v = v.view()
+            v.setflags(write=False)
+        return v
+
+    return type(kp)(*(ro(v) for v in kp))

@@ -232,11 +232,9 @@ def iag_rhs(kp, x, u, dx):
     else:
         branch = 2
     a_nd = adot / w
-    if kp.mode == MODE_DRIVEN:
-        dc = table_at(ae, g, kp.cn_tab, im, wm) - _separated(kp, x, ae, f, im, wm)
-        acc = snel_oscillator(x[S_Z], x[S_ZP], dc, d_rate, a_nd, branch, kp.k_s, True)
-    else:
-        acc = snel_oscillator(x[S_Z], x[S_ZP], d_static, d_rate, a_nd, branch, kp.k_s, False)
+    driven = kp.mode == MODE_DRIVEN
+    dc = table_at(ae, g, kp.cn_tab, im, wm) - _separated(kp, x, ae, f, im, wm) if driven else d_static
+    acc = snel_oscillator(x[S_Z], x[S_ZP], dc, d_rate, a_nd, branch, kp.k_s, driven)
     dx[S_Z] = w * x[S_ZP]
     dx[S_ZP] = w * acc
 

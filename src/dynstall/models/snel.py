@@ -139,7 +139,9 @@ def snel_oscillator(z, zp, dc, ddc, a_nd, branch, ks, floor_damping):
     """``z''`` of the second-order part: ``F2 - K21 z' - K20 z``.
 
     ``branch`` 0: pitching away from zero lift; 1: toward it beyond ``alpha_crit``; 2: otherwise.
-    ``floor_damping`` floors ``K21`` at ``0.2 k_s`` (no self-excitation).
+    ``floor_damping`` floors ``K21`` at ``0.2 k_s`` (no self-excitation): a run-time flag, so that the function is
+    compiled once (numba compiles a function called with the constant ``True`` and with ``False`` twice, once for
+    each literal).
     """
     f2 = 0.5 * ks * (-0.15 * dc + 0.05 * ddc)
     k20 = 20.0 * ks * ks * (1.0 + 3.0 * z * z) * (1.0 + 3.0 * a_nd * a_nd)
@@ -190,10 +192,8 @@ def snel_rhs(kp, x, u, dx):
         branch = 1
     else:
         branch = 2
-    if kp.mode == MODE_DRIVEN:
-        acc = snel_oscillator(x[S_Z], x[S_ZP], d - x[S_DLAG], d_rate, a_nd, branch, kp.k_s, True)
-    else:
-        acc = snel_oscillator(x[S_Z], x[S_ZP], d, d_rate, a_nd, branch, kp.k_s, False)
+    driven = kp.mode == MODE_DRIVEN
+    acc = snel_oscillator(x[S_Z], x[S_ZP], d - x[S_DLAG] if driven else d, d_rate, a_nd, branch, kp.k_s, driven)
     dx[S_Z] = dtau_dt * x[S_ZP]
     dx[S_ZP] = dtau_dt * acc
 
