@@ -1096,7 +1096,7 @@ def elastic_loads_record(data, t, n, u, y):
 #: :func:`elastic_record` as plain Python (:func:`dynstall.numerics.interpreted`, the same numbers) for the first
 #: sample: compiled on its own, for its one call before the loop, it would be a library of its own (its argument,
 #: the tuple of fourteen arrays, makes it the largest of the structure's; 0.65 billion instructions less at Snel's
-#: first run with the structure's derivative inlined as well, Zen 4 VM).
+#: first run with the structure's derivative inlined as well, Zen 3 VM).
 _record_py = interpreted(elastic_record)
 
 

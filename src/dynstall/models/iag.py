@@ -232,7 +232,7 @@ def iag_rhs(kp, x, u, dx):
     else:
         branch = 2
     a_nd = adot / w
-    driven = kp.mode == MODE_DRIVEN
+    driven = kp.mode == MODE_DRIVEN  # the second-order term of Bangga et al. (2020), forced as the module says
     dc = table_at(ae, g, kp.cn_tab, im, wm) - _separated(kp, x, ae, f, im, wm) if driven else d_static
     acc = snel_oscillator(x[S_Z], x[S_ZP], dc, d_rate, a_nd, branch, kp.k_s, driven)
     dx[S_Z] = w * x[S_ZP]

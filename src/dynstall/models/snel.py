@@ -136,7 +136,8 @@ DIAGNOSTICS = ("deficit", "dcl_first_order", "dcl_second_order")
 
 @jit
 def snel_oscillator(z, zp, dc, ddc, a_nd, branch, ks, floor_damping):
-    """``z''`` of the second-order part: ``F2 - K21 z' - K20 z``.
+    """``z''`` of the second-order part: ``F2 - K21 z' - K20 z`` (Snel 1997 as transcribed by Bangga et al. 2020,
+    Eqs. 73-76; the constants are unverified, see the module docstring).
 
     ``branch`` 0: pitching away from zero lift; 1: toward it beyond ``alpha_crit``; 2: otherwise.
     ``floor_damping`` floors ``K21`` at ``0.2 k_s`` (no self-excitation): a run-time flag, so that the function is
@@ -192,7 +193,7 @@ def snel_rhs(kp, x, u, dx):
         branch = 1
     else:
         branch = 2
-    driven = kp.mode == MODE_DRIVEN
+    driven = kp.mode == MODE_DRIVEN  # forced by Delta C_1 = D - D_lag (ours) or by D (the transcription)
     acc = snel_oscillator(x[S_Z], x[S_ZP], d - x[S_DLAG] if driven else d, d_rate, a_nd, branch, kp.k_s, driven)
     dx[S_Z] = dtau_dt * x[S_ZP]
     dx[S_ZP] = dtau_dt * acc
