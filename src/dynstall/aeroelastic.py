@@ -941,97 +941,121 @@ class ElasticSection(Motion):
         return d
 
 
-# packed elastic-section constants for the compiled helpers
-(E_C, E_TWIST, E_QF, E_AQX, E_AQY, E_SOUND) = range(6)
-# kinematics record: flow angle, angle of attack, speed, rotated arm A->Q
+# The elastic section's data for the compiled loop, five arrays (each array an argument of the loop and of its
+# helpers costs compile time: an array is a structure of seven fields in the machine code, unboxed, passed on and
+# reference-counted one by one).
+# ``sp``, constants: chord, twist, dynamic-pressure factor, arm A->Q, speed of sound, then the active degrees of
+# freedom (1 or 0)
+(E_C, E_TWIST, E_QF, E_AQX, E_AQY, E_SOUND, E_ACT) = range(7)
+N_SP = E_ACT + 3
+# ``mat[k]``, the 3x3 matrices: M^-1, damping, stiffness, the generalized-force scaling
+(M_INV, M_C, M_K, M_GF) = range(4)
+# ``st``, the structure's work vector: the state ``z = (q, q')`` first (``N_Z`` values), then the accelerations
+# and the loads of the last step ``(L, D, tau_Q, F_x, F_y, tau_A)``
+S_ACC = 6
+S_EXTRA = S_ACC + 3
+N_ST = S_EXTRA + 6
+# ``rec[n]``, the record of sample ``n``: the free stream and its rate (4), the kinematics (5: ``R_KIN + K_*``), the
+# structure's state and accelerations (9), the loads (10)
 (K_PHI, K_ALPHA, K_SPEED, K_RX, K_RY) = range(5)
+R_FLOW = 0
+R_KIN = R_FLOW + 4
+R_STRUCT = R_KIN + 5
+R_LOADS = R_STRUCT + 9
+N_REC = R_LOADS + 10
+#: the structural state of the elastic section, ``(x, y, theta, x', y', theta')``: a constant of the compiled code,
+#: so that its loops have a known trip count (fully unrolled, no vectorized and remainder copies for LLVM to build)
+N_Z = 2 * len(DOF_NAMES)
 
 
 @jit
-def elastic_accelerations(minv, cc, kk, act, z, gf, out):
-    """``q'' = M^-1 (G f - C q' - K q)``, zero for the inactive degrees of freedom (``LD_CalcContStateDeriv``)."""
+def elastic_accelerations(sp, mat, z, gf, out, o):
+    """``q'' = M^-1 (G f - C q' - K q)`` into ``out[o : o + 3]``, zero for the inactive degrees of freedom
+    (``LD_CalcContStateDeriv``); ``z = (q, q')`` is ``z[:6]``."""
     for i in range(3):
         r = gf[i]
         for j in range(3):
-            r -= cc[i, j] * z[3 + j] + kk[i, j] * z[j]
-        out[i] = r
-    a0, a1, a2 = out[0], out[1], out[2]
+            r -= mat[M_C, i, j] * z[3 + j] + mat[M_K, i, j] * z[j]
+        out[o + i] = r
+    a0, a1, a2 = out[o], out[o + 1], out[o + 2]
     for i in range(3):
-        out[i] = (minv[i, 0] * a0 + minv[i, 1] * a1 + minv[i, 2] * a2) * act[i]
+        out[o + i] = (mat[M_INV, i, 0] * a0 + mat[M_INV, i, 1] * a1 + mat[M_INV, i, 2] * a2) * sp[E_ACT + i]
 
 
 @jit_inline
 def _elastic_deriv(p, z, gf, out):
     """``z' = (q', q'')`` under the generalized loads ``gf``, zero for the inactive degrees of freedom
-    (``LD_CalcContStateDeriv``); ``p = (M^-1, C, K, active)``.  Inlined into the RK4 of :func:`elastic_advance`, its
-    only caller."""
-    minv, cc, kk, act = p
-    acc = np.empty(3)
-    elastic_accelerations(minv, cc, kk, act, z, gf, acc)
+    (``LD_CalcContStateDeriv``); ``p = (sp, mat)``.  Inlined into the RK4 of :func:`elastic_advance`, its only
+    caller."""
+    sp, mat = p
+    elastic_accelerations(sp, mat, z, gf, out, 3)
     for i in range(3):
-        out[i] = z[3 + i] * act[i]
-        out[3 + i] = acc[i]
+        out[i] = z[3 + i] * sp[E_ACT + i]
 
 
 @jit
-def elastic_input_row(sp, z, acc, u0, u0r, dt, row, kin):
-    """Kinematics at Q (``AeroKinematics``) into ``kin`` and the model's input row into ``row``: quarter-chord
-    angle ``alpha_Q``, its rate, ``q = omega c/U`` with the nose-up rate ``omega = -theta'``, ``q'``, ``U``, Mach,
+def elastic_input_row(sp, st, rec, n, dt, row):
+    """Kinematics at Q (``AeroKinematics``) into ``rec[n, R_KIN:]`` and the model's input row into ``row``, from the
+    state and accelerations in ``st`` and the free stream in ``rec[n, R_FLOW:]``: quarter-chord angle
+    ``alpha_Q``, its rate, ``q = omega c/U`` with the nose-up rate ``omega = -theta'``, ``q'``, ``U``, Mach,
     ``dt``."""
-    phi_t = z[2] + sp[E_TWIST]
-    st = math.sin(phi_t)
+    z2, z3, z4, z5 = st[2], st[3], st[4], st[5]
+    acc0, acc1, acc2 = st[S_ACC], st[S_ACC + 1], st[S_ACC + 2]
+    phi_t = z2 + sp[E_TWIST]
+    st_ = math.sin(phi_t)
     ct = math.cos(phi_t)
     ax = sp[E_AQX]
     ay = sp[E_AQY]
-    rx = -ax * st + ay * ct
-    ry = ax * ct + ay * st
-    vx = u0[0] - (z[3] + z[5] * rx)
-    vy = u0[1] - (z[4] + z[5] * ry)
-    ex = u0r[0] - (acc[0] + acc[2] * rx + z[5] * z[5] * (-ax * ct - ay * st))
-    ey = u0r[1] - (acc[1] + acc[2] * ry + z[5] * z[5] * rx)
+    rx = -ax * st_ + ay * ct
+    ry = ax * ct + ay * st_
+    vx = rec[n, R_FLOW] - (z3 + z5 * rx)
+    vy = rec[n, R_FLOW + 1] - (z4 + z5 * ry)
+    ex = rec[n, R_FLOW + 2] - (acc0 + acc2 * rx + z5 * z5 * (-ax * ct - ay * st_))
+    ey = rec[n, R_FLOW + 3] - (acc1 + acc2 * ry + z5 * z5 * rx)
     v2 = vx * vx + vy * vy
     speed = math.sqrt(v2)
     phi = math.atan2(vx, vy)
     alpha = phi - phi_t
-    kin[K_PHI] = phi
-    kin[K_ALPHA] = alpha
-    kin[K_SPEED] = speed
-    kin[K_RX] = rx
-    kin[K_RY] = ry
+    rec[n, R_KIN + K_PHI] = phi
+    rec[n, R_KIN + K_ALPHA] = alpha
+    rec[n, R_KIN + K_SPEED] = speed
+    rec[n, R_KIN + K_RX] = rx
+    rec[n, R_KIN + K_RY] = ry
     v = max(speed, 0.01)
-    omega = -z[5]
+    omega = -z5
     speed_dot = (vx * ex + vy * ey) / v
     c = sp[E_C]
     row[0] = (alpha + math.pi) % (2.0 * math.pi) - math.pi
-    row[1] = (vy * ex - vx * ey) / max(v2, 1e-300) - z[5]
+    row[1] = (vy * ex - vx * ey) / max(v2, 1e-300) - z5
     row[2] = omega * c / v
-    row[3] = c * (-acc[2] * v - omega * speed_dot) / (v * v)
+    row[3] = c * (-acc2 * v - omega * speed_dot) / (v * v)
     row[4] = speed
     row[5] = speed / sp[E_SOUND]
     row[6] = dt
 
 
 @jit
-def elastic_loads(sp, gfm, kin, y, gf, extra):
-    """Generalized loads ``gf`` of an output row ``(cn, cc, cl, cd, cm, ...)`` and ``extra = (L, D, tau_Q, F_x,
-    F_y, tau_A)`` (``AeroKinetics``)."""
-    q = sp[E_QF] * kin[K_SPEED] * kin[K_SPEED]
+def elastic_loads(sp, mat, rec, n, y, gf, st):
+    """Generalized loads ``gf`` of an output row ``y = (cn, cc, cl, cd, cm, ...)`` with the kinematics of
+    ``rec[n, R_KIN:]``, and ``(L, D, tau_Q, F_x, F_y, tau_A)`` into ``st[S_EXTRA:]`` (``AeroKinetics``)."""
+    speed = rec[n, R_KIN + K_SPEED]
+    q = sp[E_QF] * speed * speed
     lift = q * y[2]
     drag = q * y[3]
     tau_q = q * sp[E_C] * y[4]
-    sp_ = math.sin(kin[K_PHI])
-    cp = math.cos(kin[K_PHI])
+    sp_ = math.sin(rec[n, R_KIN + K_PHI])
+    cp = math.cos(rec[n, R_KIN + K_PHI])
     fx = lift * cp + drag * sp_
     fy = -lift * sp_ + drag * cp
-    tau_a = tau_q - fx * kin[K_RX] + fy * kin[K_RY]
+    tau_a = tau_q - fx * rec[n, R_KIN + K_RX] + fy * rec[n, R_KIN + K_RY]
     for i in range(3):
-        gf[i] = gfm[i, 0] * fx + gfm[i, 1] * fy - gfm[i, 2] * tau_a
-    extra[0] = lift
-    extra[1] = drag
-    extra[2] = tau_q
-    extra[3] = fx
-    extra[4] = fy
-    extra[5] = tau_a
+        gf[i] = mat[M_GF, i, 0] * fx + mat[M_GF, i, 1] * fy - mat[M_GF, i, 2] * tau_a
+    st[S_EXTRA] = lift
+    st[S_EXTRA + 1] = drag
+    st[S_EXTRA + 2] = tau_q
+    st[S_EXTRA + 3] = fx
+    st[S_EXTRA + 4] = fy
+    st[S_EXTRA + 5] = tau_a
 
 
 # rows of the generalized-loads record of the staggered elastic section: the last step, the one before, the
@@ -1041,19 +1065,17 @@ def elastic_loads(sp, gfm, kin, y, gf, extra):
 
 @jit_inline
 def elastic_record(data, n):
-    """Sample ``n`` of the records: state and accelerations at the last loads, the loads, the flow angle.  Inlined
+    """Sample ``n`` of the record: state and accelerations at the last loads, the loads, the flow angle.  Inlined
     into :func:`elastic_loads_record`; the first sample, before the loop, is recorded by :data:`_record_py`."""
-    minv, cc, kk, act, z, gf, acc, extra, kins, struct, loads = (
-        data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[9], data[11], data[12], data[13]
-    )  # fmt: skip
-    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
+    sp, mat, st, gf, rec = data
+    elastic_accelerations(sp, mat, st, gf[G_NOW], st, S_ACC)
     for i in range(6):  # element by element: an array assignment compiles numba's generic setitem (seconds)
-        struct[n, i] = z[i]
-        loads[n, i] = extra[i]
+        rec[n, R_STRUCT + i] = st[i]
+        rec[n, R_LOADS + i] = st[S_EXTRA + i]
     for i in range(3):
-        struct[n, 6 + i] = acc[i]
-        loads[n, 6 + i] = gf[G_NOW, i]
-    loads[n, 9] = kins[n, K_PHI]
+        rec[n, R_STRUCT + 6 + i] = st[S_ACC + i]
+        rec[n, R_LOADS + 6 + i] = gf[G_NOW, i]
+    rec[n, R_LOADS + 9] = rec[n, R_KIN + K_PHI]
 
 
 @jit
@@ -1062,59 +1084,57 @@ def elastic_advance(data, t, n, u):
     OpenFAST's UA driver SimMod 3): the generalized loads at ``t[n]`` extrapolated linearly from the last two
     steps (``LD_Input_ExtrapInterp``), the structure advanced by RK4 (:data:`dynstall.numerics.rk4_row_stages`) with the
     loads linear over the step (``LD_RK4``), and the kinematics and the model's input row ``u`` at ``t[n]`` with
-    the accelerations at the extrapolated loads.
-    ``data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)``: the packed constants
-    of :class:`_Elastic`, the state, the loads record (rows ``G_*``), work rows, the free stream and its rate at
-    every sample (``[n, 4]``), and the records."""
-    sp, minv, cc, kk, act, z, gf, acc, flow, kins = (
-        data[0], data[1], data[2], data[3], data[4], data[6], data[7], data[8], data[10], data[11]
-    )  # fmt: skip
+    the accelerations at the extrapolated loads.  ``data = (sp, mat, st, gf, rec)``: the packed constants of
+    :class:`_Elastic`, the structure's work vector (``S_*``), the loads record (rows ``G_*``) and the record of
+    every sample (``R_*``)."""
+    sp, mat, st, gf, rec = data
     dt = t[n] - t[n - 1]
     for i in range(3):
         gf[G_NEXT, i] = 2.0 * gf[G_NOW, i] - gf[G_PREV, i]
         gf[G_MID, i] = 0.5 * (gf[G_NOW, i] + gf[G_NEXT, i])
-    nz = z.shape[0]
-    w = np.empty(5 * nz)  # the RK4's stage state, then k1 .. k4
+    w = np.empty(5 * N_Z)  # the RK4's stage state, then k1 .. k4
     g3 = (gf[G_NOW], gf[G_MID], gf[G_NEXT])
-    rk4_row_stages(_elastic_deriv, None, (minv, cc, kk, act), g3, z, 0, w, 0, nz, nz, 6, dt)  # LD_RK4
-    elastic_accelerations(minv, cc, kk, act, z, gf[G_NEXT], acc)
-    elastic_input_row(sp, z, acc, flow[n, 0:2], flow[n, 2:4], dt, u, kins[n])
+    rk4_row_stages(_elastic_deriv, None, (sp, mat), g3, st, 0, w, 0, N_Z, N_Z, N_Z, dt)  # LD_RK4
+    elastic_accelerations(sp, mat, st, gf[G_NEXT], st, S_ACC)
+    elastic_input_row(sp, st, rec, n, dt, u)
 
 
 @jit
 def elastic_loads_record(data, t, n, u, y):
     """Staggered coupling of the elastic section, load side: the generalized loads of the model's outputs ``y``
-    at ``t[n]`` (:func:`elastic_loads`) into the loads record, and sample ``n`` of the records
+    at ``t[n]`` (:func:`elastic_loads`) into the loads record, and sample ``n`` of the record
     (:func:`elastic_record`; see :func:`elastic_advance`)."""
-    sp, gfm, gf, extra, kins = data[0], data[5], data[7], data[9], data[11]
+    sp, mat, st, gf, rec = data
     for i in range(3):
         gf[G_PREV, i] = gf[G_NOW, i]
-    elastic_loads(sp, gfm, kins[n], y, gf[G_NOW], extra)
+    elastic_loads(sp, mat, rec, n, y, gf[G_NOW], st)
     elastic_record(data, n)
 
 
 #: :func:`elastic_record` as plain Python (:func:`dynstall.numerics.interpreted`, the same numbers) for the first
-#: sample: compiled on its own, for its one call before the loop, it would be a library of its own (its argument,
-#: the tuple of fourteen arrays, makes it the largest of the structure's; 0.65 billion instructions less at Snel's
-#: first run with the structure's derivative inlined as well, Zen 3 VM).
+#: sample: compiled on its own, for its one call before the loop, it would be a library of its own (0.65 billion
+#: instructions less at Snel's first run with the structure's derivative inlined as well, Zen 3 VM).
 _record_py = interpreted(elastic_record)
 
 
 class _Elastic:
-    """The packed constants of an :class:`ElasticSection` for the compiled helpers (SI, radians)."""
+    """The packed constants of an :class:`ElasticSection` for the compiled helpers (SI, radians): ``sp`` and
+    ``mat`` (indices ``E_*`` and ``M_*``)."""
 
     def __init__(self, sec: ElasticSection):
         self.sec = sec
-        self.minv = np.ascontiguousarray(np.linalg.inv(np.asarray(sec.mass_matrix, dtype=float)))
-        self.cc = np.ascontiguousarray(sec.damping_matrix, dtype=float)
-        self.kk = np.ascontiguousarray(sec.stiffness_matrix, dtype=float)
-        self.gf = np.ascontiguousarray(sec.gf_scaling, dtype=float)
-        self.act = np.asarray(sec.active_dofs, dtype=float)
         c = sec.chord_m
-        self.sp = np.array(
+        self.sp = np.concatenate([
             [c, sec.twist_deg * DEG, sec.aero_factor * 0.5 * sec.air_density * c, sec.vec_aq[0] * c,
-             sec.vec_aq[1] * c, sec.speed_of_sound]
-        )  # fmt: skip
+             sec.vec_aq[1] * c, sec.speed_of_sound],
+            np.asarray(sec.active_dofs, dtype=float),
+        ])  # fmt: skip
+        self.mat = np.stack([
+            np.linalg.inv(np.asarray(sec.mass_matrix, dtype=float)),
+            np.asarray(sec.damping_matrix, dtype=float),
+            np.asarray(sec.stiffness_matrix, dtype=float),
+            np.asarray(sec.gf_scaling, dtype=float),
+        ])  # fmt: skip
 
 
 def simulate_elastic_section(
@@ -1168,31 +1188,32 @@ def simulate_elastic_section(
     ncol = len(mdl.output_columns)
     y = np.zeros((t.size, ncol))
     x = np.zeros(mdl.n_states)
-    z = np.concatenate([np.asarray(sec.init_pos, dtype=float), np.asarray(sec.init_vel, dtype=float)])
-    struct = np.zeros((t.size, 9))
-    loads = np.zeros((t.size, 10))
-    kins = np.zeros((t.size, 5))
+    st = np.zeros(N_ST)  # the state, the accelerations, the loads (S_*)
+    st[: N_Z // 2] = np.asarray(sec.init_pos, dtype=float)
+    st[N_Z // 2 : N_Z] = np.asarray(sec.init_vel, dtype=float)
+    rec = np.zeros((t.size, N_REC))
+    rec[:, R_FLOW : R_FLOW + 4] = np.concatenate(sec.inflow_series(t), axis=1)
     row = np.empty(7)
     gf = np.zeros((4, 3))  # the generalized loads record (rows G_*)
-    extra = np.empty(6)
-    acc = np.zeros(3)
-    sp, minv, cc, kk, act, gfm = el.sp, el.minv, el.cc, el.kk, el.act, el.gf
-    flow = np.ascontiguousarray(np.concatenate(sec.inflow_series(t), axis=1))
-    data = (sp, minv, cc, kk, act, gfm, z, gf, acc, extra, flow, kins, struct, loads)
+    sp, mat = el.sp, el.mat
+    data = (sp, mat, st, gf, rec)
     args = (kp, x, row, y, t, data, 1, t.size)
     loop, engine = _coupled_loop(cls, elastic_advance, elastic_loads_record, engine, args)
     init = steady_init(cls)
     # the first row: rates from the accelerations at the loads of the steady initial state (one pass)
-    elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
+    elastic_input_row(sp, st, rec, 0, 0.0, row)
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
-    elastic_accelerations(minv, cc, kk, act, z, gf[G_NOW], acc)
-    elastic_input_row(sp, z, acc, u0, u0r, 0.0, row, kins[0])
+    elastic_loads(sp, mat, rec, 0, y[0], gf[G_NOW], st)
+    elastic_accelerations(sp, mat, st, gf[G_NOW], st, S_ACC)
+    elastic_input_row(sp, st, rec, 0, 0.0, row)
     init(kp, x, row, y[0])
-    elastic_loads(sp, gfm, kins[0], y[0], gf[G_NOW], extra)
+    elastic_loads(sp, mat, rec, 0, y[0], gf[G_NOW], st)
     gf[G_PREV] = gf[G_NOW]
     _record_py(data, 0)
     loop(*args)
+    kins = rec[:, R_KIN : R_KIN + 5]
+    struct = rec[:, R_STRUCT : R_STRUCT + 9]
+    loads = rec[:, R_LOADS : R_LOADS + 10]
     alpha = kins[:, K_ALPHA]
     speed = kins[:, K_SPEED]
     if not np.all(np.isfinite(y[:, :5])) or not np.all(np.isfinite(struct)):
