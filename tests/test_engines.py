@@ -228,7 +228,7 @@ import sys
 
 import numba
 from dynstall import SinusoidalPitch, simulate
-from dynstall.aeroelastic import TypicalSection, simulate_section
+from dynstall.aeroelastic import ElasticSection, TypicalSection, simulate_section
 from dynstall.cases import shipped_data
 from dynstall.polar import Polar
 
@@ -238,6 +238,8 @@ motion = SinusoidalPitch(mean_deg=10.0, amplitude_deg=10.0, reduced_frequency=0.
 for model in sys.argv[1:]:
     simulate(model, polar, motion)
     simulate_section(model, polar, TypicalSection(mean_deg=14.0, mach=0.3), coupling="staggered")
+for model in ("snel", "sheng"):  # the elastic section's structure: one signature per helper (no literal offsets)
+    simulate_section(model, polar, ElasticSection(duration_s=0.05))
 twice = sorted(f"{d.py_func.__module__}.{d.py_func.__qualname__}: {[str(s) for s in d.signatures]}"
                for d in gc.get_objects()
                if isinstance(d, numba.core.registry.CPUDispatcher) and d.py_func.__module__.startswith("dynstall")
@@ -248,7 +250,8 @@ print("\\n".join(twice))
 
 def test_a_first_run_compiles_every_function_once():
     """The simulate and coupled runs of the models whose helpers were compiled twice (a literal flag, read-only
-    tables beside writeable arrays) add one signature per compiled function, in a fresh process."""
+    tables beside writeable arrays, a literal offset) add one signature per compiled function, in a fresh
+    process; the elastic section's structure as well."""
     import subprocess
     import sys
 

@@ -969,17 +969,18 @@ N_Z = 2 * len(DOF_NAMES)
 
 
 @jit
-def elastic_accelerations(sp, mat, z, gf, out, o):
-    """``q'' = M^-1 (G f - C q' - K q)`` into ``out[o : o + 3]``, zero for the inactive degrees of freedom
-    (``LD_CalcContStateDeriv``); ``z = (q, q')`` is ``z[:6]``."""
+def elastic_accelerations(sp, mat, z, gf, out):
+    """``q'' = M^-1 (G f - C q' - K q)`` into ``out``, zero for the inactive degrees of freedom
+    (``LD_CalcContStateDeriv``); ``z = (q, q')`` is ``z[:6]``.  Every call passes arrays of the same types (no
+    literal offset either), so that it is compiled once."""
     for i in range(3):
         r = gf[i]
         for j in range(3):
             r -= mat[M_C, i, j] * z[3 + j] + mat[M_K, i, j] * z[j]
-        out[o + i] = r
-    a0, a1, a2 = out[o], out[o + 1], out[o + 2]
+        out[i] = r
+    a0, a1, a2 = out[0], out[1], out[2]
     for i in range(3):
-        out[o + i] = (mat[M_INV, i, 0] * a0 + mat[M_INV, i, 1] * a1 + mat[M_INV, i, 2] * a2) * sp[E_ACT + i]
+        out[i] = (mat[M_INV, i, 0] * a0 + mat[M_INV, i, 1] * a1 + mat[M_INV, i, 2] * a2) * sp[E_ACT + i]
 
 
 @jit_inline
@@ -988,9 +989,11 @@ def _elastic_deriv(p, z, gf, out):
     (``LD_CalcContStateDeriv``); ``p = (sp, mat)``.  Inlined into the RK4 of :func:`elastic_advance`, its only
     caller."""
     sp, mat = p
-    elastic_accelerations(sp, mat, z, gf, out, 3)
+    acc = np.empty(3)
+    elastic_accelerations(sp, mat, z, gf, acc)
     for i in range(3):
         out[i] = z[3 + i] * sp[E_ACT + i]
+        out[3 + i] = acc[i]
 
 
 @jit
@@ -1068,7 +1071,7 @@ def elastic_record(data, n):
     """Sample ``n`` of the record: state and accelerations at the last loads, the loads, the flow angle.  Inlined
     into :func:`elastic_loads_record`; the first sample, before the loop, is recorded by :data:`_record_py`."""
     sp, mat, st, gf, rec = data
-    elastic_accelerations(sp, mat, st, gf[G_NOW], st, S_ACC)
+    elastic_accelerations(sp, mat, st, gf[G_NOW], st[S_ACC : S_ACC + 3])
     for i in range(6):  # element by element: an array assignment compiles numba's generic setitem (seconds)
         rec[n, R_STRUCT + i] = st[i]
         rec[n, R_LOADS + i] = st[S_EXTRA + i]
@@ -1095,7 +1098,7 @@ def elastic_advance(data, t, n, u):
     w = np.empty(5 * N_Z)  # the RK4's stage state, then k1 .. k4
     g3 = (gf[G_NOW], gf[G_MID], gf[G_NEXT])
     rk4_row_stages(_elastic_deriv, None, (sp, mat), g3, st, 0, w, 0, N_Z, N_Z, N_Z, dt)  # LD_RK4
-    elastic_accelerations(sp, mat, st, gf[G_NEXT], st, S_ACC)
+    elastic_accelerations(sp, mat, st, gf[G_NEXT], st[S_ACC : S_ACC + 3])
     elastic_input_row(sp, st, rec, n, dt, u)
 
 
@@ -1204,7 +1207,7 @@ def simulate_elastic_section(
     elastic_input_row(sp, st, rec, 0, 0.0, row)
     init(kp, x, row, y[0])
     elastic_loads(sp, mat, rec, 0, y[0], gf[G_NOW], st)
-    elastic_accelerations(sp, mat, st, gf[G_NOW], st, S_ACC)
+    elastic_accelerations(sp, mat, st, gf[G_NOW], st[S_ACC : S_ACC + 3])
     elastic_input_row(sp, st, rec, 0, 0.0, row)
     init(kp, x, row, y[0])
     elastic_loads(sp, mat, rec, 0, y[0], gf[G_NOW], st)
