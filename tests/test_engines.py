@@ -258,3 +258,30 @@ def test_a_first_run_compiles_every_function_once():
     models = ["snel", "iag", "larsen", "leishman-crouse", "beddoes-leishman", "hgm"]
     done = subprocess.run([sys.executable, "-c", _ONE_COMPILATION, *models], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == ""
+
+
+@pytest.mark.skipif(NO_JIT, reason="compiled code only")
+def test_a_function_compiled_for_compiled_callers_runs_interpreted_from_python():
+    """``numerics.jit_callee``: its machine code has no entry for Python (no CPython wrapper), so a call from
+    Python runs the interpreted copy, with the numbers of the compiled call and without compiling anything."""
+    from dynstall.aeroelastic import elastic_accelerations
+
+    assert elastic_accelerations.targetoptions["no_cpython_wrapper"]
+    rng = np.random.default_rng(7)
+    sp, mat, z, gf = rng.normal(size=9), rng.normal(size=(4, 3, 3)), rng.normal(size=15), rng.normal(size=3)
+
+    @numba.njit
+    def compiled_caller(sp, mat, z, gf, out):
+        elastic_accelerations(sp, mat, z, gf, out)
+
+    from_compiled, from_python = np.empty(3), np.empty(3)
+    compiled_caller(sp, mat, z, gf, from_compiled)
+    signatures = list(elastic_accelerations.signatures)
+    listener = _Compilations()
+    event.register("numba:compile", listener)
+    try:
+        elastic_accelerations(sp, mat, z, gf, from_python)
+    finally:
+        event.unregister("numba:compile", listener)
+    assert listener.names == [] and list(elastic_accelerations.signatures) == signatures
+    assert np.array_equal(from_python, from_compiled) and np.all(np.isfinite(from_python))

@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import MotionError, SimulationError
 from .motion import DEG, SPEED_OF_SOUND, Motion, _check_positive, _speed_and_mach
-from .numerics import interpreted, jit, jit_inline, rk4_row_stages
+from .numerics import interpreted, jit, jit_callee, jit_inline, rk4_row_stages
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import Result
@@ -968,7 +968,7 @@ N_REC = R_LOADS + 10
 N_Z = 2 * len(DOF_NAMES)
 
 
-@jit
+@jit_callee
 def elastic_accelerations(sp, mat, z, gf, out):
     """``q'' = M^-1 (G f - C q' - K q)`` into ``out``, zero for the inactive degrees of freedom
     (``LD_CalcContStateDeriv``); ``z = (q, q')`` is ``z[:6]``.  Every call passes arrays of the same types (no
@@ -996,7 +996,7 @@ def _elastic_deriv(p, z, gf, out):
         out[3 + i] = acc[i]
 
 
-@jit
+@jit_callee
 def elastic_input_row(sp, st, rec, n, dt, row):
     """Kinematics at Q (``AeroKinematics``) into ``rec[n, R_KIN:]`` and the model's input row into ``row``, from the
     state and accelerations in ``st`` and the free stream in ``rec[n, R_FLOW:]``: quarter-chord angle
@@ -1037,7 +1037,7 @@ def elastic_input_row(sp, st, rec, n, dt, row):
     row[6] = dt
 
 
-@jit
+@jit_callee
 def elastic_loads(sp, mat, rec, n, y, gf, st):
     """Generalized loads ``gf`` of an output row ``y = (cn, cc, cl, cd, cm, ...)`` with the kinematics of
     ``rec[n, R_KIN:]``, and ``(L, D, tau_Q, F_x, F_y, tau_A)`` into ``st[S_EXTRA:]`` (``AeroKinetics``)."""

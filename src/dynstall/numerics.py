@@ -31,6 +31,35 @@ def jit(fn):
     return numba.njit(cache=True, nogil=True)(fn)
 
 
+def jit_callee(fn):
+    """As :func:`jit`, for a function called from compiled code only: compiled without the wrappers that let
+    Python and C call its machine code (numba's ``no_cpython_wrapper`` and ``no_cfunc_wrapper``), most of the
+    compiled code of a small function (0.2 billion instructions each at a first run, Zen 3 VM).  A call from
+    Python runs the function as plain Python (:func:`interpreted`: the same numbers) instead of the machine
+    code, which has no entry for it."""
+    if NO_JIT:
+        fn.py_func = fn
+        return fn
+    disp = _CalleeDispatcher(
+        py_func=fn,
+        locals={},
+        targetoptions={"nopython": True, "nogil": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True},
+    )
+    disp.enable_caching()
+    return disp
+
+
+class _CalleeDispatcher(numba.core.registry.CPUDispatcher):
+    """The dispatcher of :func:`jit_callee`: compiled callers call its machine code; Python calls its
+    interpreted copy."""
+
+    def __call__(self, *args, **kwargs):
+        fn = self.__dict__.get("_interpreted")
+        if fn is None:
+            fn = self._interpreted = interpreted(self)
+        return fn(*args, **kwargs)
+
+
 def jit_inline(fn):
     """As :func:`jit`, and inlined into its compiled callers (numba ``inline="always"``).
 
