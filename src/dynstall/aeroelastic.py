@@ -947,7 +947,6 @@ class ElasticSection(Motion):
 # ``sp``, constants: chord, twist, dynamic-pressure factor, arm A->Q, speed of sound, then the active degrees of
 # freedom (1 or 0)
 (E_C, E_TWIST, E_QF, E_AQX, E_AQY, E_SOUND, E_ACT) = range(7)
-N_SP = E_ACT + 3
 # ``mat[k]``, the 3x3 matrices: M^-1, damping, stiffness, the generalized-force scaling
 (M_INV, M_C, M_K, M_GF) = range(4)
 # ``st``, the structure's work vector: the state ``z = (q, q')`` first (``N_Z`` values), then the accelerations

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..attached import indicial_attached as _lb_indicial_attached
 from ..errors import PolarError
-from ..numerics import inlined, interp2, jit, jit_inline, mach_weight, rk4_row_stages, wrap_pi
+from ..numerics import inlined, interp2, jit, jit_callee, jit_inline, mach_weight, rk4_row_stages, wrap_pi
 from .base import SPEED_FLOOR, U_ALPHA, U_DT, U_SPEED, Parameters, param
 
 DEG = math.pi / 180.0
@@ -181,7 +181,10 @@ indicial_attached = inlined(_lb_indicial_attached)
 N_ATTACHED = 12
 
 
-@jit
+#: Called from the compiled steps only (the python engine's plain step runs its interpreted copy): compiled without
+#: the wrapper that unboxes its kernel tuple for Python (:func:`dynstall.numerics.jit_callee`; 1.0 billion
+#: instructions less at Sheng's first run, Zen 3 VM).
+@jit_callee
 def beddoes_attached(kp, x, o, alpha, adot, q, qdot, mach, ds, c_over_v, first, cn_alpha):
     """Advance the Beddoes attached-flow states stored at ``x[o:o + N_ATTACHED]`` by one step.
 
