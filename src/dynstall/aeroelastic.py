@@ -1180,8 +1180,8 @@ def simulate_elastic_section(
     sec = section
     t = sec.time_grid()
     el = _Elastic(sec)
-    u0, u0r = sec.inflow(0.0)
-    speed0 = float(np.hypot(*u0))
+    flow = np.concatenate(sec.inflow_series(t), axis=1)  # U_x, U_y and their rates at every sample (R_FLOW)
+    speed0 = float(np.hypot(flow[0, 0], flow[0, 1]))
     mdl = build_model(
         model, polar, parameters=parameters, parameter_set=parameter_set, mach=max(speed0, 0.01) / sec.speed_of_sound
     )
@@ -1194,7 +1194,7 @@ def simulate_elastic_section(
     st[: N_Z // 2] = np.asarray(sec.init_pos, dtype=float)
     st[N_Z // 2 : N_Z] = np.asarray(sec.init_vel, dtype=float)
     rec = np.zeros((t.size, N_REC))
-    rec[:, R_FLOW : R_FLOW + 4] = np.concatenate(sec.inflow_series(t), axis=1)
+    rec[:, R_FLOW : R_FLOW + 4] = flow
     row = np.empty(7)
     gf = np.zeros((4, 3))  # the generalized loads record (rows G_*)
     sp, mat = el.sp, el.mat
